@@ -1,0 +1,385 @@
+"""Spacecraft configuration: one documented schema, validated once at the boundary.
+
+A spacecraft is described by a YAML file, a dict with the same keys, or the name of a preset
+in ``configs/spacecraft/``. ``load_spacecraft_config`` checks every value and returns plain
+frozen dataclasses; invalid input raises ``ValueError`` naming the field and the constraint,
+e.g. ``pendulums[1].length: must be > 0 (got -0.2)``. Units are SI; vectors given in the body
+frame B unless stated. See ``docs/spacecraft_schema.md`` for the full schema.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from slosh_gym.dynamics.tank_models import TANK_MODEL_NAMES
+
+DEPLETION_MODES = ("fully_coupled", "update_only")
+CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
+
+
+@dataclass(frozen=True)
+class HubConfig:
+    mass: float  # kg
+    r_BcB_B: tuple[float, float, float]  # hub CoM relative to B [m]
+    I_hub_Bc: tuple[tuple[float, ...], ...]  # inertia about the hub CoM, B components [kg m^2]
+
+
+@dataclass(frozen=True)
+class InitialState:
+    r_BN_N: tuple[float, float, float] = (0.0, 0.0, 0.0)  # [m]
+    v_BN_N: tuple[float, float, float] = (0.0, 0.0, 0.0)  # [m/s]
+    sigma_BN: tuple[float, float, float] = (0.0, 0.0, 0.0)  # MRP
+    omega_BN_B: tuple[float, float, float] = (0.0, 0.0, 0.0)  # [rad/s]
+
+
+@dataclass(frozen=True)
+class TankConfig:
+    name: str
+    model: str  # one of TANK_MODEL_NAMES
+    r_TB_B: tuple[float, float, float]  # tank centre [m]
+    axis: tuple[float, float, float]  # unit symmetry axis; emptying: centre -> outlet
+    radius: float  # [m]
+    length: float  # full cylinder length [m] (cylinders only)
+    capacity: float  # propellant mass when full [kg]
+    propellant_mass: float  # initial propellant not held by slosh masses [kg]
+
+
+@dataclass(frozen=True)
+class PendulumConfig:
+    name: str
+    tank: str | None  # name of the tank whose propellant this slosh mass is
+    length: float  # rod length l [m]
+    mass: float  # slosh mass [kg]
+    d: tuple[float, float, float]  # hinge point r_TB_B [m]
+    pHat_0: tuple[tuple[float, ...], ...]  # rows pHat_01, pHat_02, pHat_03 in B
+    damping: tuple[tuple[float, ...], ...]  # D in P0 components [N s/m], symmetric PSD
+    phi: float = 0.0  # [rad]
+    theta: float = 0.0  # [rad]
+    phi_dot: float = 0.0  # [rad/s]
+    theta_dot: float = 0.0  # [rad/s]
+
+
+@dataclass(frozen=True)
+class ThrusterConfig:
+    name: str
+    tank: str  # feeding tank
+    r_ThB_B: tuple[float, float, float]  # nozzle location [m]
+    direction: tuple[float, float, float]  # unit force direction on the spacecraft
+    max_thrust: float  # [N]
+    isp: float  # [s]
+    nozzle_area: float = 0.0  # exit area for jet damping [m^2]
+
+
+@dataclass(frozen=True)
+class SpacecraftConfig:
+    name: str
+    hub: HubConfig
+    initial_state: InitialState = field(default_factory=InitialState)
+    tanks: tuple[TankConfig, ...] = ()
+    pendulums: tuple[PendulumConfig, ...] = ()
+    thrusters: tuple[ThrusterConfig, ...] = ()
+    depletion: str = "fully_coupled"  # or "update_only"
+    description: str = ""
+
+    def with_(self, **changes: Any) -> SpacecraftConfig:
+        """A copy with some top-level fields replaced (re-validated)."""
+        return validate(replace(self, **changes))
+
+
+# --------------------------------------------------------------------------------------------
+# validation helpers
+
+
+def _fail(path: str, constraint: str, value: Any) -> ValueError:
+    return ValueError(f"{path}: {constraint} (got {value!r})")
+
+
+def _number(path: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise _fail(path, "must be a number", value)
+    value = float(value)
+    if not math.isfinite(value):
+        raise _fail(path, "must be finite", value)
+    return value
+
+
+def _positive(path: str, value: Any) -> float:
+    value = _number(path, value)
+    if value <= 0.0:
+        raise _fail(path, "must be > 0", value)
+    return value
+
+
+def _non_negative(path: str, value: Any) -> float:
+    value = _number(path, value)
+    if value < 0.0:
+        raise _fail(path, "must be >= 0", value)
+    return value
+
+
+def _vec3(path: str, value: Any) -> tuple[float, float, float]:
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 3:
+        raise _fail(path, "must be a list of 3 numbers", value)
+    return tuple(_number(f"{path}[{k}]", c) for k, c in enumerate(value))  # type: ignore[return-value]
+
+
+def _unit(path: str, value: Any) -> tuple[float, float, float]:
+    vec = np.array(_vec3(path, value))
+    n = float(np.linalg.norm(vec))
+    if n < 1e-12:
+        raise _fail(path, "must be a non-zero direction", value)
+    return tuple(float(c) for c in vec / n)  # type: ignore[return-value]
+
+
+def _matrix33(path: str, value: Any) -> np.ndarray:
+    """3x3 from a 3x3 nested list, a 3-list (diagonal) or a scalar (isotropic)."""
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return _number(path, value) * np.eye(3)
+    if hasattr(value, "__len__") and len(value) == 3 and all(not hasattr(r, "__len__") for r in value):
+        return np.diag(_vec3(path, value))
+    if not hasattr(value, "__len__") or len(value) != 3:
+        raise _fail(path, "must be a 3x3 matrix, a list of 3 diagonal entries or a scalar", value)
+    return np.array([_vec3(f"{path}[{i}]", row) for i, row in enumerate(value)])
+
+
+def _symmetric(path: str, mat: np.ndarray) -> None:
+    if not np.allclose(mat, mat.T, rtol=1e-12, atol=1e-12 * max(1.0, float(np.abs(mat).max()))):
+        raise _fail(path, "must be symmetric", mat.tolist())
+
+
+def _inertia(path: str, value: Any) -> tuple[tuple[float, ...], ...]:
+    mat = _matrix33(path, value)
+    _symmetric(path, mat)
+    eig = np.linalg.eigvalsh(mat)
+    if eig.min() <= 0.0:
+        raise _fail(path, "must be positive definite", mat.tolist())
+    if eig[0] + eig[1] < eig[2] * (1.0 - 1e-12):
+        raise _fail(path, "principal moments must satisfy the triangle inequality", eig.tolist())
+    return tuple(tuple(float(c) for c in row) for row in mat)
+
+
+def _damping(path: str, value: Any) -> tuple[tuple[float, ...], ...]:
+    mat = _matrix33(path, value)
+    _symmetric(path, mat)
+    if np.linalg.eigvalsh(mat).min() < -1e-12 * max(1.0, float(np.abs(mat).max())):
+        raise _fail(path, "must be positive semi-definite", mat.tolist())
+    return tuple(tuple(float(c) for c in row) for row in mat)
+
+
+def _frame(path: str, rows: Any) -> tuple[tuple[float, ...], ...]:
+    mat = np.array([_vec3(f"{path}[{i}]", r) for i, r in enumerate(rows)])
+    if not np.allclose(mat @ mat.T, np.eye(3), atol=1e-9):
+        raise _fail(path, "pHat_01..03 must be orthonormal", mat.tolist())
+    if np.linalg.det(mat) < 0.0:
+        raise _fail(path, "pHat_01..03 must be right-handed (pHat_01 x pHat_02 = pHat_03)", mat.tolist())
+    return tuple(tuple(float(c) for c in row) for row in mat)
+
+
+def _name(path: str, value: Any) -> str:
+    if not isinstance(value, str) or not value:
+        raise _fail(path, "must be a non-empty string", value)
+    return value
+
+
+def _keys(path: str, data: Any, allowed: set[str], required: set[str]) -> Mapping[str, Any]:
+    if not isinstance(data, Mapping):
+        raise _fail(path or "config", "must be a mapping", data)
+    unknown = sorted(set(data) - allowed)
+    if unknown:
+        raise ValueError(f"{path or 'config'}: unknown field(s) {unknown}; allowed: {sorted(allowed)}")
+    missing = sorted(required - set(data))
+    if missing:
+        raise ValueError(f"{path or 'config'}: missing required field(s) {missing}")
+    return data
+
+
+# --------------------------------------------------------------------------------------------
+# parsing
+
+
+def _parse_hub(d: Any) -> HubConfig:
+    d = _keys("hub", d, {"mass", "r_BcB_B", "I_hub_Bc"}, {"mass", "I_hub_Bc"})
+    return HubConfig(
+        mass=_positive("hub.mass", d["mass"]),
+        r_BcB_B=_vec3("hub.r_BcB_B", d.get("r_BcB_B", [0.0, 0.0, 0.0])),
+        I_hub_Bc=_inertia("hub.I_hub_Bc", d["I_hub_Bc"]),
+    )
+
+
+def _parse_initial(d: Any) -> InitialState:
+    d = _keys("initial_state", d or {}, {"r_BN_N", "v_BN_N", "sigma_BN", "omega_BN_B"}, set())
+    out = {k: _vec3(f"initial_state.{k}", d[k]) for k in d}
+    return InitialState(**out)
+
+
+def _parse_tank(k: int, d: Any) -> TankConfig:
+    p = f"tanks[{k}]"
+    d = _keys(p, d, {"name", "model", "r_TB_B", "axis", "radius", "length", "capacity", "propellant_mass"},
+              {"name", "model", "radius", "capacity", "propellant_mass"})
+    model = d["model"]
+    if model not in TANK_MODEL_NAMES:
+        raise _fail(f"{p}.model", f"must be one of {list(TANK_MODEL_NAMES)}", model)
+    cylinder = model in ("uniform_burn", "centrifugal_burn")
+    if cylinder and "length" not in d:
+        raise ValueError(f"{p}.length: required for the {model} model")
+    capacity = _positive(f"{p}.capacity", d["capacity"])
+    mass = _non_negative(f"{p}.propellant_mass", d["propellant_mass"])
+    if mass > capacity:
+        raise _fail(f"{p}.propellant_mass", f"must be <= capacity ({capacity})", mass)
+    return TankConfig(
+        name=_name(f"{p}.name", d["name"]),
+        model=model,
+        r_TB_B=_vec3(f"{p}.r_TB_B", d.get("r_TB_B", [0.0, 0.0, 0.0])),
+        axis=_unit(f"{p}.axis", d.get("axis", [0.0, 0.0, 1.0])),
+        radius=_positive(f"{p}.radius", d["radius"]),
+        length=_positive(f"{p}.length", d["length"]) if cylinder else 0.0,
+        capacity=capacity,
+        propellant_mass=mass,
+    )
+
+
+def _parse_pendulum(k: int, d: Any) -> PendulumConfig:
+    p = f"pendulums[{k}]"
+    allowed = {"name", "tank", "length", "mass", "d", "pHat_01", "pHat_02", "pHat_03", "damping",
+               "phi", "theta", "phi_dot", "theta_dot"}
+    d = _keys(p, d, allowed, {"name", "length", "mass", "d"})
+    eye = np.eye(3)
+    frame = _frame(f"{p}.pHat_0", [d.get(f"pHat_0{i + 1}", eye[i]) for i in range(3)])
+    theta = _number(f"{p}.theta", d.get("theta", 0.0))
+    if abs(math.cos(theta)) < 1e-6:
+        raise _fail(f"{p}.theta", "must not be +-90 deg (rotate pHat_0 instead)", theta)
+    tank = d.get("tank")
+    return PendulumConfig(
+        name=_name(f"{p}.name", d["name"]),
+        tank=None if tank is None else _name(f"{p}.tank", tank),
+        length=_positive(f"{p}.length", d["length"]),
+        mass=_positive(f"{p}.mass", d["mass"]),
+        d=_vec3(f"{p}.d", d["d"]),
+        pHat_0=frame,
+        damping=_damping(f"{p}.damping", d.get("damping", 0.0)),
+        phi=_number(f"{p}.phi", d.get("phi", 0.0)),
+        theta=theta,
+        phi_dot=_number(f"{p}.phi_dot", d.get("phi_dot", 0.0)),
+        theta_dot=_number(f"{p}.theta_dot", d.get("theta_dot", 0.0)),
+    )
+
+
+def _parse_thruster(k: int, d: Any) -> ThrusterConfig:
+    p = f"thrusters[{k}]"
+    d = _keys(p, d, {"name", "tank", "r_ThB_B", "direction", "max_thrust", "isp", "nozzle_area"},
+              {"name", "tank", "r_ThB_B", "direction", "max_thrust", "isp"})
+    return ThrusterConfig(
+        name=_name(f"{p}.name", d["name"]),
+        tank=_name(f"{p}.tank", d["tank"]),
+        r_ThB_B=_vec3(f"{p}.r_ThB_B", d["r_ThB_B"]),
+        direction=_unit(f"{p}.direction", d["direction"]),
+        max_thrust=_positive(f"{p}.max_thrust", d["max_thrust"]),
+        isp=_positive(f"{p}.isp", d["isp"]),
+        nozzle_area=_non_negative(f"{p}.nozzle_area", d.get("nozzle_area", 0.0)),
+    )
+
+
+def _check_references(cfg: SpacecraftConfig) -> None:
+    for group in ("tanks", "pendulums", "thrusters"):
+        names = [e.name for e in getattr(cfg, group)]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ValueError(f"{group}: names must be unique (duplicated: {dup})")
+    tanks = {t.name for t in cfg.tanks}
+    for k, pend in enumerate(cfg.pendulums):
+        if pend.tank is not None and pend.tank not in tanks:
+            raise _fail(f"pendulums[{k}].tank", f"must name a tank in 'tanks' {sorted(tanks)}", pend.tank)
+    for k, thr in enumerate(cfg.thrusters):
+        if thr.tank not in tanks:
+            raise _fail(f"thrusters[{k}].tank", f"must name a tank in 'tanks' {sorted(tanks)}", thr.tank)
+    if cfg.depletion not in DEPLETION_MODES:
+        raise _fail("depletion", f"must be one of {list(DEPLETION_MODES)}", cfg.depletion)
+
+
+def parse(data: Mapping[str, Any]) -> SpacecraftConfig:
+    """Validate a spacecraft dict (the YAML schema) into a ``SpacecraftConfig``."""
+    d = _keys("", data, {"name", "description", "hub", "initial_state", "tanks", "pendulums",
+                         "thrusters", "depletion"}, {"hub"})
+    cfg = SpacecraftConfig(
+        name=str(d.get("name", "spacecraft")),
+        description=str(d.get("description", "")),
+        hub=_parse_hub(d["hub"]),
+        initial_state=_parse_initial(d.get("initial_state")),
+        tanks=tuple(_parse_tank(k, t) for k, t in enumerate(d.get("tanks") or [])),
+        pendulums=tuple(_parse_pendulum(k, t) for k, t in enumerate(d.get("pendulums") or [])),
+        thrusters=tuple(_parse_thruster(k, t) for k, t in enumerate(d.get("thrusters") or [])),
+        depletion=d.get("depletion", "fully_coupled"),
+    )
+    _check_references(cfg)
+    return cfg
+
+
+def to_dict(cfg: SpacecraftConfig) -> dict[str, Any]:
+    """The YAML/dict form of a config (inverse of ``parse``)."""
+    def pend(pc: PendulumConfig) -> dict[str, Any]:
+        out = {k: getattr(pc, k) for k in ("name", "tank", "length", "mass", "phi", "theta",
+                                           "phi_dot", "theta_dot")}
+        out["d"] = list(pc.d)
+        for i in range(3):
+            out[f"pHat_0{i + 1}"] = list(pc.pHat_0[i])
+        out["damping"] = [list(r) for r in pc.damping]
+        return out
+
+    def tank(tc: TankConfig) -> dict[str, Any]:
+        out = {k: getattr(tc, k) for k in ("name", "model", "radius", "capacity", "propellant_mass")}
+        out.update(r_TB_B=list(tc.r_TB_B), axis=list(tc.axis))
+        if tc.model in ("uniform_burn", "centrifugal_burn"):
+            out["length"] = tc.length
+        return out
+
+    def thr(th: ThrusterConfig) -> dict[str, Any]:
+        out = {k: getattr(th, k) for k in ("name", "tank", "max_thrust", "isp", "nozzle_area")}
+        out.update(r_ThB_B=list(th.r_ThB_B), direction=list(th.direction))
+        return out
+
+    s = cfg.initial_state
+    return {
+        "name": cfg.name,
+        "description": cfg.description,
+        "depletion": cfg.depletion,
+        "hub": {"mass": cfg.hub.mass, "r_BcB_B": list(cfg.hub.r_BcB_B),
+                "I_hub_Bc": [list(r) for r in cfg.hub.I_hub_Bc]},
+        "initial_state": {k: list(getattr(s, k)) for k in ("r_BN_N", "v_BN_N", "sigma_BN", "omega_BN_B")},
+        "tanks": [tank(t) for t in cfg.tanks],
+        "pendulums": [pend(p) for p in cfg.pendulums],
+        "thrusters": [thr(t) for t in cfg.thrusters],
+    }
+
+
+def validate(cfg: SpacecraftConfig) -> SpacecraftConfig:
+    """Re-check a (possibly modified) config by a round trip through the dict schema."""
+    return parse(to_dict(cfg))
+
+
+def preset_names() -> list[str]:
+    """Names of the spacecraft presets shipped in configs/spacecraft/."""
+    return sorted(p.stem for p in (CONFIG_DIR / "spacecraft").glob("*.yaml"))
+
+
+def load_spacecraft_config(source: str | Path | Mapping[str, Any] | SpacecraftConfig) -> SpacecraftConfig:
+    """A validated config from a preset name, a YAML path, a dict or a config."""
+    if isinstance(source, SpacecraftConfig):
+        return validate(source)
+    if isinstance(source, Mapping):
+        return parse(source)
+    path = Path(source)
+    if not path.suffix and not path.exists():
+        path = CONFIG_DIR / "spacecraft" / f"{source}.yaml"
+        if not path.exists():
+            raise ValueError(f"spacecraft: unknown preset {str(source)!r}; presets: {preset_names()}")
+    if not path.exists():
+        raise ValueError(f"spacecraft: no such file {str(path)!r}")
+    with open(path) as fh:
+        return parse(yaml.safe_load(fh))

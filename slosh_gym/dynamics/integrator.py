@@ -1,0 +1,120 @@
+"""Fixed-step RK4 over the equations of motion, for one spacecraft and for a batch.
+
+One call advances ``n_steps`` full RK4 steps of ``dt`` with the inputs held. After each
+full step (never inside the RK4 stages) the states that are re-based are reset: the MRP
+switches to its shadow set when |sigma| > 1 and each pendulum frame is re-based when
+|cos(theta)| < sqrt(2)/2 (NOTES.md).
+
+Burnout: thrust and mass flow do not depend on the state, so within one step each tank's
+outflow is constant and RK4 integrates it exactly. When a tank holds less than one step's
+demand, that step's throttles of its thrusters are scaled so the tank delivers exactly what
+is left: propellant used equals the integral of F / (Isp g0), the tank ends at zero and
+thrust stops from the next step on.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+from slosh_gym.dynamics import pendulum
+from slosh_gym.dynamics.attitude import mrp_shadow_if_needed
+from slosh_gym.dynamics.equations import equations_of_motion, propellant_flows, work_size
+from slosh_gym.dynamics.jit import jit, pjit
+from slosh_gym.dynamics.layout import (
+    U_THROTTLE,
+    X_PEND_MASS,
+    X_SIGMA_BN,
+    X_TANK_MASS,
+    n_pend,
+    n_tank,
+    n_thr,
+    p_pend,
+    thr_tank,
+    x_pend,
+    x_tank,
+)
+
+OK = 0
+NON_FINITE = 1  # the state stopped being finite; the call stops at the last finite step
+
+
+
+@jit
+def limit_throttle_to_propellant(p, ip, x, u, u_eff, dt, w):
+    """u_eff = u with each tank's thrusters scaled down when the tank cannot feed a full step."""
+    u_eff[:] = u
+    f = propellant_flows(p, ip, x, u[U_THROTTLE:], w)
+    nt = n_tank(ip)
+    for k in range(n_thr(ip)):
+        i = thr_tank(ip, k)
+        demand = w[f + i] * dt
+        available = w[f + nt + i]
+        if demand > available:
+            u_eff[U_THROTTLE + k] *= available / demand
+
+
+@jit
+def post_step(p, ip, x):
+    """Resets after a full step: non-negative masses, MRP shadow set, pendulum frames."""
+    for i in range(n_tank(ip)):
+        xo = x_tank(ip, i) + X_TANK_MASS
+        x[xo] = max(x[xo], 0.0)
+    for j in range(n_pend(ip)):
+        xo = x_pend(ip, j)
+        x[xo + X_PEND_MASS] = max(x[xo + X_PEND_MASS], 0.0)
+        pendulum.reset_frame(p, p_pend(ip, j), x, xo)
+    mrp_shadow_if_needed(x, X_SIGMA_BN)
+
+
+@jit
+def all_finite(x):
+    for k in range(x.shape[0]):
+        if not math.isfinite(x[k]):
+            return False
+    return True
+
+
+@jit
+def rk4_advance(p, ip, x, u, dt, n_steps):
+    """Advance x in place by n_steps RK4 steps of dt with inputs u held; returns a status.
+
+    On NON_FINITE, x holds the last finite state (the failing step is discarded)."""
+    nx = x.shape[0]
+    k1 = np.empty(nx)
+    k2 = np.empty(nx)
+    k3 = np.empty(nx)
+    k4 = np.empty(nx)
+    xt = np.empty(nx)
+    u_eff = np.empty(u.shape[0])
+    w = np.empty(work_size(n_pend(ip), n_tank(ip)))
+    h2 = 0.5 * dt
+    h6 = dt / 6.0
+    for _ in range(n_steps):
+        limit_throttle_to_propellant(p, ip, x, u, u_eff, dt, w)
+        equations_of_motion(p, ip, x, u_eff, k1, w)
+        for k in range(nx):
+            xt[k] = x[k] + h2 * k1[k]
+        equations_of_motion(p, ip, xt, u_eff, k2, w)
+        for k in range(nx):
+            xt[k] = x[k] + h2 * k2[k]
+        equations_of_motion(p, ip, xt, u_eff, k3, w)
+        for k in range(nx):
+            xt[k] = x[k] + dt * k3[k]
+        equations_of_motion(p, ip, xt, u_eff, k4, w)
+        for k in range(nx):
+            xt[k] = x[k] + h6 * (k1[k] + 2.0 * (k2[k] + k3[k]) + k4[k])
+        if not all_finite(xt):
+            return NON_FINITE
+        x[:] = xt
+        post_step(p, ip, x)
+    return OK
+
+
+@pjit
+def rk4_advance_batch(P, ip, X, U, dt, n_steps, status):
+    """rk4_advance for each row of X (parameters P[i], inputs U[i]) in parallel."""
+    for e in nb.prange(X.shape[0]):
+        status[e] = rk4_advance(P[e], ip, X[e], U[e], dt, n_steps)

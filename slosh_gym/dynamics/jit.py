@@ -1,0 +1,16 @@
+"""One place for the compile options of the core.
+
+``error_model="numpy"``: division by zero gives inf/nan instead of raising, which removes a
+branch from every division in the hot path (non-finite states are caught after each step).
+"""
+
+from __future__ import annotations
+
+import numba as nb
+
+OPTIONS = {"cache": True, "error_model": "numpy"}
+
+jit = nb.njit(**OPTIONS)
+# small helpers are inlined at numba-IR level: measurably faster than LLVM calls here
+inline = nb.njit(inline="always", **OPTIONS)
+pjit = nb.njit(parallel=True, **OPTIONS)

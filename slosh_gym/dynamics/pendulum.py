@@ -1,0 +1,217 @@
+"""Spherical-pendulum fuel-slosh effector (memo 000).
+
+Each slosh mass m_j hangs from the hinge point d_j (the tank centre T) on a massless rod of
+length l_j. Its direction is given by two angles in the pendulum frame P0_j
+(pHat_01 along the rod at phi = theta = 0):
+
+    l_j = l_j [cos(phi) cos(theta), sin(phi) cos(theta), -sin(theta)]_P0        (Eq. 36)
+
+The memo's component expressions are written here in vector form with
+
+    e_phi = dl/dphi / l   = -sin(phi) cos(theta) p1 + cos(phi) cos(theta) p2
+    e_th  = dl/dtheta / l = -cos(phi) sin(theta) p1 - sin(phi) sin(theta) p2 - cos(theta) p3
+
+so that l' = l (phiDot e_phi + thetaDot e_th) (Eq. 37). The memo's projection of the slosh
+mass's angular-momentum equation on p3 and p2' (Eqs. 43, 45) is the projection of Newton's
+law for the mass on l e_phi and l e_th (p3 x l = l e_phi, p2' x l = l e_th), which gives
+Eqs. 52-61 with e_phi.e_phi = cos^2(theta), e_th.e_th = 1, e_phi.e_th = 0.
+
+Damping follows NOTES.md (Eq. 32 is dimensionally wrong as printed): the damping force on
+the mass is F_d = -[D_B] l'_j with [D_B] the symmetric PSD damping matrix in B components.
+"""
+
+from __future__ import annotations
+
+import math
+
+from slosh_gym.dynamics import vec3 as v
+from slosh_gym.dynamics.jit import inline as jit
+from slosh_gym.dynamics.layout import (
+    P_PEND_D,
+    P_PEND_DAMP,
+    P_PEND_L,
+    X_PEND_MASS,
+    X_PEND_P0,
+    X_PEND_PHI,
+    X_PEND_PHIDOT,
+    X_PEND_THETA,
+    X_PEND_THETADOT,
+)
+
+# per-pendulum scratch: a_phi(3), b_phi(3), c_phi, a_th(3), b_th(3), c_th (Eqs. 52, 58), then the
+# cached kinematics of one evaluation: l, cos th, sin th, e_phi, e_th, r_PcB, l', l''_0
+W_COEF = 0
+W_KIN = 14
+W_PEND_SIZE = 32
+RESET_COS = math.sqrt(0.5)  # reset P0 when |cos(theta)| < sqrt(2)/2 (memo §7, NOTES.md)
+
+
+@jit
+def kinematics(p, po, x, xo):
+    """Rod geometry in B: (l, cos th, sin th, e_phi, e_th, r_PcB, l', l'' at zero angular
+    accelerations), Eqs. 6-8 / 36-38."""
+    length = p[po + P_PEND_L]
+    phi = x[xo + X_PEND_PHI]
+    th = x[xo + X_PEND_THETA]
+    phid = x[xo + X_PEND_PHIDOT]
+    thd = x[xo + X_PEND_THETADOT]
+    p1 = v.load3(x, xo + X_PEND_P0)
+    p2 = v.load3(x, xo + X_PEND_P0 + 3)
+    p3 = v.load3(x, xo + X_PEND_P0 + 6)
+    cf = math.cos(phi)
+    sf = math.sin(phi)
+    ct = math.cos(th)
+    st = math.sin(th)
+    lhat = v.add(v.scale(cf * ct, p1), v.add(v.scale(sf * ct, p2), v.scale(-st, p3)))
+    e_phi = v.add(v.scale(-sf * ct, p1), v.scale(cf * ct, p2))
+    e_th = v.add(v.scale(-cf * st, p1), v.add(v.scale(-sf * st, p2), v.scale(-ct, p3)))
+    # second partials: d e_phi/d phi, d e_phi/d theta, d e_th/d theta (= -lhat)
+    e_pp = v.add(v.scale(-cf * ct, p1), v.scale(-sf * ct, p2))
+    e_pt = v.add(v.scale(sf * st, p1), v.scale(-cf * st, p2))
+    l_vec = v.scale(length, lhat)
+    l_prime = v.scale(length, v.add(v.scale(phid, e_phi), v.scale(thd, e_th)))
+    l_pp0 = v.scale(
+        length,
+        v.add(v.scale(phid * phid, e_pp), v.add(v.scale(2.0 * phid * thd, e_pt), v.scale(-thd * thd, lhat))),
+    )
+    r_PcB = v.add(v.load3(p, po + P_PEND_D), l_vec)
+    return length, ct, st, e_phi, e_th, r_PcB, l_prime, l_pp0
+
+
+@jit
+def cache_kinematics(p, po, x, xo, w, wo):
+    """Evaluate ``kinematics`` once per derivative evaluation and keep it in w[wo + W_KIN:]."""
+    length, ct, st, e_phi, e_th, r, lp, lpp0 = kinematics(p, po, x, xo)
+    k = wo + W_KIN
+    w[k] = length
+    w[k + 1] = ct
+    w[k + 2] = st
+    v.store3(w, k + 3, e_phi)
+    v.store3(w, k + 6, e_th)
+    v.store3(w, k + 9, r)
+    v.store3(w, k + 12, lp)
+    v.store3(w, k + 15, lpp0)
+
+
+@jit
+def cached_kinematics(w, wo):
+    """The tuple of ``kinematics`` stored by ``cache_kinematics``."""
+    k = wo + W_KIN
+    return (w[k], w[k + 1], w[k + 2], v.load3(w, k + 3), v.load3(w, k + 6), v.load3(w, k + 9),
+            v.load3(w, k + 12), v.load3(w, k + 15))
+
+
+@jit
+def mass_props(x, xo, w, wo, mdot):
+    """(m, m r, (m r)', [I_B], [I_B]') of the slosh mass as a point mass (Eqs. 3, 23, 24)."""
+    m = x[xo + X_PEND_MASS]
+    _, _, _, _, _, r, rp, _ = cached_kinematics(w, wo)
+    s = v.scale(m, r)
+    sp = v.add(v.scale(mdot, r), v.scale(m, rp))
+    rrt = v.tilde_tilde_t(r)
+    # d/dt ([r~][r~]^T) = 2 (r.r') I - r' r^T - r r'^T
+    drrt = v.msub(v.mscale(2.0 * v.dot(r, rp), v.EYE33), v.madd(v.outer(rp, r), v.outer(r, rp)))
+    return m, s, sp, v.mscale(m, rrt), v.madd(v.mscale(mdot, rrt), v.mscale(m, drrt))
+
+
+@jit
+def contributions(p, po, x, xo, omega, mdot, w, wo):
+    """Back-substitution terms (Eqs. 52-61, 68-73); stores a, b, c of Eqs. 52/58 in w[wo:].
+
+    Returns (dA, dB, dC, dD, dvTrans, dvRot) to add to the hub's system."""
+    m = x[xo + X_PEND_MASS]
+    length, ct, st, e_phi, e_th, r, lp, lpp0 = cached_kinematics(w, wo)
+    phid = x[xo + X_PEND_PHIDOT]
+    # acceleration of the mass at zero rDDot_BN, omegaDot: [w~][w~] r_PcB + 2 [w~] l' (Eq. 35, 47;
+    # NOTES.md: the centripetal term of Eqs. 55/61 is [w~][w~] l_j, not [w~] l_j)
+    acc0 = v.add(v.cross(omega, v.cross(omega, r)), v.scale(2.0, v.cross(omega, lp)))
+    f_damp = v.ZERO3
+    if m > 0.0:
+        f_damp = v.scale(-1.0 / m, v.mv(v.load33(p, po + P_PEND_DAMP), lp))
+    k_phi = 1.0 / (length * ct * ct)
+    a_phi = v.scale(-k_phi, e_phi)  # Eq. 53
+    b_phi = v.scale(k_phi, v.cross(e_phi, r))  # Eq. 54
+    c_phi = k_phi * (  # Eq. 55
+        v.dot(e_phi, f_damp) - v.dot(e_phi, acc0) + 2.0 * length * phid * x[xo + X_PEND_THETADOT] * ct * st
+    )
+    k_th = 1.0 / length
+    a_th = v.scale(-k_th, e_th)  # Eq. 59
+    b_th = v.scale(k_th, v.cross(e_th, r))  # Eq. 60
+    c_th = k_th * (v.dot(e_th, f_damp) - v.dot(e_th, acc0) - length * phid * phid * st * ct)  # Eq. 61
+    w[wo + 0], w[wo + 1], w[wo + 2] = a_phi
+    w[wo + 3], w[wo + 4], w[wo + 5] = b_phi
+    w[wo + 6] = c_phi
+    w[wo + 7], w[wo + 8], w[wo + 9] = a_th
+    w[wo + 10], w[wo + 11], w[wo + 12] = b_th
+    w[wo + 13] = c_th
+    ml = m * length
+    dA = v.mscale(ml, v.madd(v.outer(e_phi, a_phi), v.outer(e_th, a_th)))  # Eq. 68
+    dB = v.mscale(ml, v.madd(v.outer(e_phi, b_phi), v.outer(e_th, b_th)))  # Eq. 69
+    rt = v.tilde(r)
+    dC = v.mm(rt, dA)  # Eq. 70
+    dD = v.mm(rt, dB)  # Eq. 71
+    # relative acceleration r''_PcB left when rDDot_BN = omegaDot = 0
+    rpp0 = v.add(lpp0, v.scale(length, v.add(v.scale(c_phi, e_phi), v.scale(c_th, e_th))))
+    # Eq. 72 (plus the depletion term -2 mdot r' of memo 001 Eq. 31)
+    dvT = v.scale(-1.0, v.add(v.scale(m, rpp0), v.scale(2.0 * mdot, lp)))
+    # Eq. 73 (plus -mdot [r~] r' of memo 001 Eq. 53)
+    dvR = v.scale(
+        -1.0,
+        v.add(v.scale(m, v.add(v.mv(rt, rpp0), v.cross(omega, v.mv(rt, lp)))), v.scale(mdot, v.mv(rt, lp))),
+    )
+    return dA, dB, dC, dD, dvT, dvR
+
+
+@jit
+def derivatives(x, xo, w, wo, rDDot_BN_B, omegaDot_BN_B, mdot, xdot):
+    """Pendulum state derivatives from the hub accelerations (Eqs. 77, 78)."""
+    xdot[xo + X_PEND_PHI] = x[xo + X_PEND_PHIDOT]
+    xdot[xo + X_PEND_THETA] = x[xo + X_PEND_THETADOT]
+    xdot[xo + X_PEND_PHIDOT] = (
+        v.dot(v.load3(w, wo), rDDot_BN_B) + v.dot(v.load3(w, wo + 3), omegaDot_BN_B) + w[wo + 6]
+    )
+    xdot[xo + X_PEND_THETADOT] = (
+        v.dot(v.load3(w, wo + 7), rDDot_BN_B) + v.dot(v.load3(w, wo + 10), omegaDot_BN_B) + w[wo + 13]
+    )
+    xdot[xo + X_PEND_MASS] = mdot
+    for k in range(9):
+        xdot[xo + X_PEND_P0 + k] = 0.0
+
+
+@jit
+def momentum_terms(p, po, x, xo, omega):
+    """(m, m r, m r', H about B, 2 T) of the slosh mass for Eqs. 83 and 87."""
+    m = x[xo + X_PEND_MASS]
+    _, _, _, _, _, r, rp, _ = kinematics(p, po, x, xo)
+    rdot = v.add(rp, v.cross(omega, r))
+    return m, v.scale(m, r), v.scale(m, rp), v.scale(m, v.cross(r, rdot)), m * v.dot(rdot, rdot)
+
+
+@jit
+def reset_frame(p, po, x, xo):
+    """Re-base P0 on the rod when |cos(theta)| < sqrt(2)/2 (memo §7, Eqs. 88-89).
+
+    The new frame is the old one turned by phi about p3 and theta about p2', so its first
+    axis lies along l_j; phi = theta = 0 afterwards and the rates are recomputed from l'_j,
+    which (with l_j) is continuous across the reset. Returns True when a reset happened."""
+    if abs(math.cos(x[xo + X_PEND_THETA])) >= RESET_COS:
+        return False
+    length, ct, st, e_phi, e_th, r, lp, _ = kinematics(p, po, x, xo)
+    cf = math.cos(x[xo + X_PEND_PHI])
+    sf = math.sin(x[xo + X_PEND_PHI])
+    p1 = v.load3(x, xo + X_PEND_P0)
+    p2 = v.load3(x, xo + X_PEND_P0 + 3)
+    p3 = v.load3(x, xo + X_PEND_P0 + 6)
+    n1 = v.add(v.scale(cf * ct, p1), v.add(v.scale(sf * ct, p2), v.scale(-st, p3)))
+    n2 = v.add(v.scale(-sf, p1), v.scale(cf, p2))
+    n3 = v.cross(n1, n2)
+    v.store3(x, xo + X_PEND_P0, n1)
+    v.store3(x, xo + X_PEND_P0 + 3, n2)
+    v.store3(x, xo + X_PEND_P0 + 6, n3)
+    x[xo + X_PEND_PHI] = 0.0
+    x[xo + X_PEND_THETA] = 0.0
+    # at phi = theta = 0: l' = l (phiDot p2 - thetaDot p3)  (Eqs. 88, 89)
+    x[xo + X_PEND_PHIDOT] = v.dot(lp, n2) / length
+    x[xo + X_PEND_THETADOT] = -v.dot(lp, n3) / length
+    return True
+

@@ -1,0 +1,76 @@
+"""Fuel-tank effector with depleting mass (memo 001).
+
+The tank is fixed in B at r_TB_B with symmetry axis k3. Its propellant (the part not held
+by slosh masses) has mass m, centre of mass r_FcB = r_TB + z k3 and inertia about its own
+centre of mass diag(I_perp, I_perp, I_axial) in the tank frame; both come from the tank
+model (``tank_models.fuel_properties``). Mass derivatives used for dynamics (``mdot``) are
+zero in update-only mode, so the same code gives Eqs. 31/53 and Eqs. 54/55.
+"""
+
+from __future__ import annotations
+
+from slosh_gym.dynamics import vec3 as v
+from slosh_gym.dynamics.jit import inline as jit
+from slosh_gym.dynamics.layout import (
+    P_TANK_K3,
+    P_TANK_LENGTH,
+    P_TANK_R_TB,
+    P_TANK_RADIUS,
+    P_TANK_RHO,
+    X_TANK_MASS,
+)
+from slosh_gym.dynamics.tank_models import fuel_properties
+
+
+@jit
+def axisymmetric(k3, i_perp, i_axial):
+    """I_perp ([I] - k3 k3^T) + I_axial k3 k3^T."""
+    return v.madd(v.mscale(i_perp, v.EYE33), v.mscale(i_axial - i_perp, v.outer(k3, k3)))
+
+
+@jit
+def fuel_state(p, po, model, m, mdot):
+    """(r_FcB_B, r', r'', [I_fuel,Fc]_B, [I_fuel,Fc]'_B) of the propellant."""
+    z, zd, zdd, ip_, ia, ipd, iad = fuel_properties(
+        model, p[po + P_TANK_RADIUS], p[po + P_TANK_LENGTH], p[po + P_TANK_RHO], m, mdot, 0.0
+    )
+    k3 = v.load3(p, po + P_TANK_K3)
+    r = v.axpy(z, k3, v.load3(p, po + P_TANK_R_TB))
+    return r, v.scale(zd, k3), v.scale(zdd, k3), axisymmetric(k3, ip_, ia), axisymmetric(k3, ipd, iad)
+
+
+@jit
+def mass_props(p, po, model, x, xo, mdot):
+    """(m, m r, (m r)', [I_fuel,B], [I_fuel,B]') — Eqs. 18-19, 43, 46."""
+    m = x[xo + X_TANK_MASS]
+    r, rp, _, i_fc, i_fc_p = fuel_state(p, po, model, m, mdot)
+    rrt = v.tilde_tilde_t(r)
+    drrt = v.msub(v.mscale(2.0 * v.dot(r, rp), v.EYE33), v.madd(v.outer(rp, r), v.outer(r, rp)))
+    i_b = v.madd(i_fc, v.mscale(m, rrt))
+    i_b_p = v.madd(i_fc_p, v.madd(v.mscale(mdot, rrt), v.mscale(m, drrt)))
+    return m, v.scale(m, r), v.add(v.scale(mdot, r), v.scale(m, rp)), i_b, i_b_p
+
+
+@jit
+def contributions(p, po, model, x, xo, omega, mdot):
+    """Terms of the moving propellant CoM in Eq. 31 (-2 mdot r' - m r'') and in Eq. 53
+    (-m [r~] r'' - m [w~][r~] r' - mdot [r~] r'); (dvTrans, dvRot)."""
+    m = x[xo + X_TANK_MASS]
+    r, rp, rpp, _, _ = fuel_state(p, po, model, m, mdot)
+    dvT = v.scale(-1.0, v.add(v.scale(m, rpp), v.scale(2.0 * mdot, rp)))
+    rt = v.tilde(r)
+    dvR = v.scale(
+        -1.0,
+        v.add(v.scale(m, v.add(v.mv(rt, rpp), v.cross(omega, v.mv(rt, rp)))), v.scale(mdot, v.mv(rt, rp))),
+    )
+    return dvT, dvR
+
+
+@jit
+def momentum_terms(p, po, model, x, xo, omega):
+    """(m, m r, m r', H about B, 2 T) of the propellant (rigid with B, update-only kinematics)."""
+    m = x[xo + X_TANK_MASS]
+    r, _, _, i_fc, _ = fuel_state(p, po, model, m, 0.0)
+    rdot = v.cross(omega, r)
+    h = v.add(v.mv(i_fc, omega), v.scale(m, v.cross(r, rdot)))
+    return m, v.scale(m, r), v.ZERO3, h, v.dot(omega, v.mv(i_fc, omega)) + m * v.dot(rdot, rdot)

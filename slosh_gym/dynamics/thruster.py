@@ -1,0 +1,42 @@
+"""Thruster effector: force, torque about B, mass flow and the depletion terms of memo 001.
+
+A thruster at r_ThB (nozzle point N_j) pushes along tHat with F = throttle * F_max and
+draws mdot_noz = F / (Isp g0) (Eq. 29) from its feeding tank.
+"""
+
+from __future__ import annotations
+
+from slosh_gym.dynamics import vec3 as v
+from slosh_gym.dynamics.jit import inline as jit
+from slosh_gym.dynamics.layout import G0, P_THR_AREA, P_THR_DIR, P_THR_FMAX, P_THR_ISP, P_THR_R
+
+
+@jit
+def flow(p, po, throttle):
+    """Nozzle mass flow F / (Isp g0) [kg/s], >= 0."""
+    return throttle * p[po + P_THR_FMAX] / (p[po + P_THR_ISP] * G0)
+
+
+@jit
+def contributions(p, po, throttle, omega, coupled):
+    """(dvTrans, dvRot) of one thruster.
+
+    Thrust F and its torque [r~] F about B always act. With fully coupled depletion the
+    exhaust also adds the transport (Coriolis) term -2 [w~] (mdot_noz r_N) of Eq. 31 and the
+    jet-damping part of -[K] w in Eq. 53, with Eq. 52's nozzle integral:
+    -mdot_noz ([r~][r~]^T + A/(4 pi) [BM] diag(2,1,1) [BM]^T) w; [BM] diag(2,1,1) [BM]^T is
+    [I] + tHat tHat^T because the nozzle frame's first axis is along the exhaust (-tHat).
+    Here mdot_noz > 0 is the outflow (the memo's mdot_noz is its negative)."""
+    f = throttle * p[po + P_THR_FMAX]
+    t_hat = v.load3(p, po + P_THR_DIR)
+    r = v.load3(p, po + P_THR_R)
+    force = v.scale(f, t_hat)
+    dvT = force
+    dvR = v.cross(r, force)
+    if coupled:
+        mdot = flow(p, po, throttle)
+        dvT = v.add(dvT, v.scale(-2.0 * mdot, v.cross(omega, r)))
+        k = v.madd(v.tilde_tilde_t(r), v.mscale(p[po + P_THR_AREA] / (4.0 * 3.141592653589793),
+                                                  v.madd(v.EYE33, v.outer(t_hat, t_hat))))
+        dvR = v.sub(dvR, v.scale(mdot, v.mv(k, omega)))
+    return dvT, dvR
