@@ -41,13 +41,14 @@ from slosh_gym.dynamics.pendulum import W_PEND_SIZE
 @jit
 def work_size(n_pendulums: int, n_tanks: int) -> int:
     """Length of the scratch array ``w`` used by ``equations_of_motion``."""
-    return n_pendulums * W_PEND_SIZE + 2 * n_tanks
+    return n_pendulums * W_PEND_SIZE + 3 * n_tanks
 
 
 @jit
 def propellant_flows(p, ip, x, throttle, w):
     """Per tank: outflow to its thrusters (w[f+i], kg/s >= 0) and its total propellant M_i
-    (w[f+n_tank+i]: own mass plus attached slosh masses). Returns f."""
+    (w[f+n_tank+i]: own mass plus attached slosh masses). Returns f. (w[f+2 n_tank+i] is left
+    for the integrator's burnout flag.)"""
     f = n_pend(ip) * W_PEND_SIZE
     nt = n_tank(ip)
     for i in range(nt):

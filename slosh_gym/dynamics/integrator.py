@@ -32,6 +32,7 @@ from slosh_gym.dynamics.layout import (
     n_tank,
     n_thr,
     p_pend,
+    pend_tank,
     thr_tank,
     x_pend,
     x_tank,
@@ -44,27 +45,36 @@ NON_FINITE = 1  # the state stopped being finite; the call stops at the last fin
 
 @jit
 def limit_throttle_to_propellant(p, ip, x, u, u_eff, dt, w):
-    """u_eff = u with each tank's thrusters scaled down when the tank cannot feed a full step."""
+    """u_eff = u with each tank's thrusters scaled down when the tank cannot feed a full step;
+    such a tank is flagged (w[f + 2 n_tank + i] = 1) to be emptied exactly after the step."""
     u_eff[:] = u
     f = propellant_flows(p, ip, x, u[U_THROTTLE:], w)
     nt = n_tank(ip)
+    for i in range(nt):
+        w[f + 2 * nt + i] = 0.0
     for k in range(n_thr(ip)):
         i = thr_tank(ip, k)
         demand = w[f + i] * dt
         available = w[f + nt + i]
         if demand > available:
             u_eff[U_THROTTLE + k] *= available / demand
+            w[f + 2 * nt + i] = 1.0
 
 
 @jit
-def post_step(p, ip, x):
-    """Resets after a full step: non-negative masses, MRP shadow set, pendulum frames."""
-    for i in range(n_tank(ip)):
-        xo = x_tank(ip, i) + X_TANK_MASS
-        x[xo] = max(x[xo], 0.0)
+def post_step(p, ip, x, w):
+    """Resets after a full step: tanks that burnt out are exactly empty (also their slosh
+    masses; rounding would leave ~1e-17 kg), MRP shadow set, pendulum frames."""
+    nt = n_tank(ip)
+    f = n_pend(ip) * pendulum.W_PEND_SIZE
+    for i in range(nt):
+        if w[f + 2 * nt + i] > 0.0:
+            x[x_tank(ip, i) + X_TANK_MASS] = 0.0
     for j in range(n_pend(ip)):
         xo = x_pend(ip, j)
-        x[xo + X_PEND_MASS] = max(x[xo + X_PEND_MASS], 0.0)
+        i = pend_tank(ip, j)
+        if i >= 0 and w[f + 2 * nt + i] > 0.0:
+            x[xo + X_PEND_MASS] = 0.0
         pendulum.reset_frame(p, p_pend(ip, j), x, xo)
     mrp_shadow_if_needed(x, X_SIGMA_BN)
 
@@ -109,7 +119,7 @@ def rk4_advance(p, ip, x, u, dt, n_steps):
         if not all_finite(xt):
             return NON_FINITE
         x[:] = xt
-        post_step(p, ip, x)
+        post_step(p, ip, x, w)
     return OK
 
 

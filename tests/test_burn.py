@@ -1,0 +1,123 @@
+"""Thruster burns: propellant accounting, slosh depletion, burnout, and conservation after it."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from slosh_gym.dynamics.layout import G0
+from slosh_gym.dynamics.tank_models import TANK_MODEL_NAMES
+from slosh_gym.spacecraft import Spacecraft
+from tests.helpers import QUANTITIES, relative_drift
+
+F, ISP = 800.0, 250.0
+MDOT = F / (ISP * G0)  # kg/s
+
+
+def burn_case(model: str, depletion: str) -> dict:
+    """Hub + a burning tank of `model` holding two slosh masses + an idle tank with its own
+    slosh mass (it keeps sloshing after burnout, so conservation then is not trivial)."""
+    return {
+        "name": f"burn_{model}",
+        "depletion": depletion,
+        "hub": {"mass": 800.0, "r_BcB_B": [0.05, -0.02, 0.3], "I_hub_Bc": [[500, 5, 0], [5, 450, -3], [0, -3, 380]]},
+        "initial_state": {"r_BN_N": [10.0, -20.0, 5.0], "v_BN_N": [1.0, 0.5, -0.2],
+                          "omega_BN_B": [0.02, -0.03, 0.05]},
+        "tanks": [
+            {"name": "burning", "model": model, "r_TB_B": [0.4, 0.1, 0.2], "axis": [0.2, 0.1, -1.0],
+             "radius": 0.4, "length": 1.0, "capacity": 60.0, "propellant_mass": 6.0},
+            {"name": "idle", "model": "constant_volume", "r_TB_B": [-0.4, 0.0, 0.2], "radius": 0.3,
+             "capacity": 50.0, "propellant_mass": 20.0},
+        ],
+        "pendulums": [
+            {"name": "s1", "tank": "burning", "length": 0.3, "mass": 2.0, "d": [0.4, 0.1, 0.2],
+             "phi_dot": 0.2, "theta_dot": 0.1},
+            {"name": "s2", "tank": "burning", "length": 0.2, "mass": 1.0, "d": [0.4, 0.1, 0.2],
+             "pHat_01": [0, 0, -1], "pHat_02": [0, 1, 0], "pHat_03": [1, 0, 0], "phi_dot": -0.1},
+            {"name": "s3", "tank": "idle", "length": 0.25, "mass": 6.0, "d": [-0.4, 0.0, 0.2],
+             "phi_dot": 0.3, "theta_dot": -0.2},
+        ],
+        # thrust line close to the initial CoM (0.046, -0.015, 0.295): a moderate spin-up
+        "thrusters": [{"name": "main", "tank": "burning", "r_ThB_B": [0.04, -0.01, -0.5],
+                       "direction": [0.0, 0.0, 1.0], "max_thrust": F, "isp": ISP, "nozzle_area": 0.02}],
+    }
+
+
+@pytest.mark.parametrize("depletion", ["fully_coupled", "update_only"])
+@pytest.mark.parametrize("model", TANK_MODEL_NAMES)
+def test_burn_accounting_burnout_and_conservation_after(model: str, depletion: str) -> None:
+    sc = Spacecraft(burn_case(model, depletion))
+    m0 = sc.propellant_masses()
+    slosh0 = sc.pendulum_states()[:2, 4]
+    dt = 1e-3
+    t_burnout = m0[0] / MDOT  # 9 kg at 0.326 kg/s: 27.6 s
+    # during the burn: fuel used is exactly mdot t, slosh masses keep their share of the tank
+    for t in (1.0, 5.0, 20.0):
+        sc.step(dt, int(round((t - sc.time) / dt)), throttle=[1.0])
+        used = m0[0] - sc.propellant_masses()[0]
+        assert used == pytest.approx(MDOT * t, rel=1e-12)
+        share = sc.pendulum_states()[:2, 4] / sc.propellant_masses()[0]
+        np.testing.assert_allclose(share, slosh0 / m0[0], rtol=1e-12)
+        assert sc.propellant_masses()[1] == m0[1], "the idle tank must not be drawn from"
+    # across burnout (not on a step boundary): the tank empties exactly, never below zero
+    sc.step(dt, int(round((t_burnout + 2.0 - sc.time) / dt)), throttle=[1.0])
+    assert sc.tank_masses()[0] == 0.0
+    assert np.all(sc.pendulum_states()[:2, 4] == 0.0)
+    assert m0[0] - sc.propellant_masses()[0] == pytest.approx(m0[0], rel=1e-14)
+    # thrust has stopped: still commanded, yet energy and momentum are conserved again
+    e0 = sc.energy_momentum()
+    sc.step(dt, 10000, throttle=[1.0])
+    drift = relative_drift(e0, sc.energy_momentum())
+    for key in QUANTITIES:
+        assert drift[key] <= 1e-11, f"{model}/{depletion}: {key} drifted {drift[key]:.1e} after burnout"
+    assert np.all(np.isfinite(sc.x))
+
+
+def test_fuel_used_is_exact_when_burnout_falls_inside_a_step() -> None:
+    """The last step's throttle is scaled so the tank delivers exactly what is left."""
+    cfg = burn_case("constant_volume", "update_only")
+    sc = Spacecraft(cfg)
+    m0 = sc.propellant_masses()[0]
+    dt = 0.05  # burnout at 27.58 s is mid-step
+    assert (m0 / MDOT / dt) % 1 > 0.1
+    v_before = None
+    for _ in range(600):
+        sc.step(dt, 1, throttle=[1.0])
+        if sc.propellant_masses()[0] == 0.0 and v_before is None:
+            v_before = sc.energy_momentum()["lin_mom_N"]
+    assert sc.tank_masses()[0] == 0.0 and np.all(sc.pendulum_states()[:2, 4] == 0.0)
+    # no thrust once empty: the CoM momentum stays put
+    np.testing.assert_allclose(sc.energy_momentum()["lin_mom_N"], v_before, rtol=1e-7)  # RK4 at coarse dt
+
+
+def test_fully_coupled_and_update_only_differ_by_the_depletion_terms(capsys) -> None:
+    """Both run; the fully coupled terms (jet damping, transport, moving CoM) change the
+    attitude measurably but not grossly. The size of the difference is printed."""
+    results = {}
+    for depletion in ("fully_coupled", "update_only"):
+        sc = Spacecraft(burn_case("emptying", depletion))
+        sc.step(1e-3, 10000, throttle=[1.0])
+        results[depletion] = (sc.omega_BN_B, sc.v_BN_N)
+    dw = np.abs(results["fully_coupled"][0] - results["update_only"][0]).max()
+    dv = np.abs(results["fully_coupled"][1] - results["update_only"][1]).max()
+    with capsys.disabled():
+        print(f"\n  fully coupled vs update-only after 10 s burn: |d omega| = {dw:.3e} rad/s, |d v| = {dv:.3e} m/s")
+    assert 1e-9 < dw < 0.05
+    assert dv > 0.0
+
+
+def test_thrust_accelerates_the_centre_of_mass_by_f_over_m() -> None:
+    """Linear momentum grows by the thrust impulse (rotated to N): dP = F_N dt."""
+    cfg = burn_case("constant_volume", "update_only")
+    cfg["initial_state"]["omega_BN_B"] = [0.0, 0.0, 0.0]
+    cfg["initial_state"]["v_BN_N"] = [0.0, 0.0, 0.0]  # vanishing propellant then carries no momentum
+    for p in cfg["pendulums"]:
+        p["phi_dot"] = p["theta_dot"] = 0.0
+    cfg["thrusters"][0]["r_ThB_B"] = [0.0, 0.0, 0.0]
+    sc = Spacecraft(cfg)
+    p0 = sc.energy_momentum()["lin_mom_N"]
+    sc.step(1e-4, 10, throttle=[1.0])
+    dp = sc.energy_momentum()["lin_mom_N"] - p0
+    direction = np.array(cfg["thrusters"][0]["direction"]) / np.linalg.norm(cfg["thrusters"][0]["direction"])
+    # the vanishing propellant takes its own (tiny) momentum with it: mdot v dt <~ 3e-7 N s here
+    np.testing.assert_allclose(dp, F * direction * 1e-3, rtol=0, atol=5e-7)
