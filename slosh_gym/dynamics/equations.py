@@ -12,7 +12,7 @@ import numpy as np
 from slosh_gym.dynamics import hub, pendulum, tank, thruster
 from slosh_gym.dynamics import vec3 as v
 from slosh_gym.dynamics.attitude import mrp_rate, mrp_to_dcm
-from slosh_gym.dynamics.jit import jit
+from slosh_gym.dynamics.jit import inline, jit
 from slosh_gym.dynamics.layout import (
     IP_COUPLED,
     U_THROTTLE,
@@ -44,8 +44,8 @@ def work_size(n_pendulums: int, n_tanks: int) -> int:
     return n_pendulums * W_PEND_SIZE + 3 * n_tanks
 
 
-@jit
-def propellant_flows(p, ip, x, throttle, w):
+@inline
+def propellant_flows(p, ip, x, u, w):
     """Per tank: outflow to its thrusters (w[f+i], kg/s >= 0) and its total propellant M_i
     (w[f+n_tank+i]: own mass plus attached slosh masses). Returns f. (w[f+2 n_tank+i] is left
     for the integrator's burnout flag.)"""
@@ -59,11 +59,11 @@ def propellant_flows(p, ip, x, throttle, w):
         if i >= 0:
             w[f + nt + i] += x[x_pend(ip, j) + X_PEND_MASS]
     for k in range(n_thr(ip)):
-        w[f + thr_tank(ip, k)] += thruster.flow(p, p_thr(ip, k), throttle[k])
+        w[f + thr_tank(ip, k)] += thruster.flow(p, p_thr(ip, k), u[U_THROTTLE + k])
     return f
 
 
-@jit
+@inline
 def share_rate(w, f, nt, i, m):
     """dm/dt of a part of mass m of tank i: the tank's outflow split by mass (NOTES.md)."""
     if i < 0 or w[f + nt + i] <= 0.0:
@@ -71,7 +71,7 @@ def share_rate(w, f, nt, i, m):
     return -w[f + i] * m / w[f + nt + i]
 
 
-@jit
+@inline
 def system_mass_props(p, ip, x, w, f, coupled):
     """(m_sc, m_sc c, (m_sc c)', [I_sc,B], [I_sc,B]') summed over hub, pendulums and tanks
     (memo 000 Eqs. 3, 22-24; memo 001 Eqs. 18-19, 42-46). Mass rates enter only when
@@ -111,8 +111,7 @@ def equations_of_motion(p, ip, x, u, xdot, w):
     coupled = ip[IP_COUPLED] == 1
     omega = v.load3(x, X_OMEGA_BN_B)
     sigma = v.load3(x, X_SIGMA_BN)
-    throttle = u[U_THROTTLE:]
-    f = propellant_flows(p, ip, x, throttle, w)
+    f = propellant_flows(p, ip, x, u, w)
 
     m_sc, s, s_p, i_sc, i_sc_p = system_mass_props(p, ip, x, w, f, coupled)
 
@@ -134,13 +133,16 @@ def equations_of_motion(p, ip, x, u, xdot, w):
         for i in range(nt):
             xo = x_tank(ip, i)
             mdot = share_rate(w, f, nt, i, x[xo + X_TANK_MASS])
-            dvT, dvR = tank.contributions(p, p_tank(ip, i), tank_model(ip, i), x, xo, omega, mdot)
+            if mdot != 0.0:  # the terms vanish without flow
+                dvT, dvR = tank.contributions(p, p_tank(ip, i), tank_model(ip, i), x, xo, omega, mdot)
+                vT = v.add(vT, dvT)
+                vR = v.add(vR, dvR)
+    for k in range(n_thr(ip)):
+        throttle = u[U_THROTTLE + k]
+        if throttle > 0.0:  # an idle thruster contributes nothing
+            dvT, dvR = thruster.contributions(p, p_thr(ip, k), throttle, omega, coupled)
             vT = v.add(vT, dvT)
             vR = v.add(vR, dvR)
-    for k in range(n_thr(ip)):
-        dvT, dvR = thruster.contributions(p, p_thr(ip, k), throttle[k], omega, coupled)
-        vT = v.add(vT, dvT)
-        vR = v.add(vR, dvR)
 
     r_ddot, omega_dot = hub.solve(A, B, C, D, vT, vR)
 

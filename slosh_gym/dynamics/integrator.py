@@ -48,7 +48,7 @@ def limit_throttle_to_propellant(p, ip, x, u, u_eff, dt, w):
     """u_eff = u with each tank's thrusters scaled down when the tank cannot feed a full step;
     such a tank is flagged (w[f + 2 n_tank + i] = 1) to be emptied exactly after the step."""
     u_eff[:] = u
-    f = propellant_flows(p, ip, x, u[U_THROTTLE:], w)
+    f = propellant_flows(p, ip, x, u, w)
     nt = n_tank(ip)
     for i in range(nt):
         w[f + 2 * nt + i] = 0.0

@@ -144,12 +144,17 @@ def contributions(p, po, x, xo, omega, mdot, w, wo):
     w[wo + 7], w[wo + 8], w[wo + 9] = a_th
     w[wo + 10], w[wo + 11], w[wo + 12] = b_th
     w[wo + 13] = c_th
-    ml = m * length
-    dA = v.mscale(ml, v.madd(v.outer(e_phi, a_phi), v.outer(e_th, a_th)))  # Eq. 68
-    dB = v.mscale(ml, v.madd(v.outer(e_phi, b_phi), v.outer(e_th, b_th)))  # Eq. 69
+    # Eqs. 68-71: with the orthonormal triad (lhat, e_phi / cos th, e_th), the sums over the two
+    # coordinates collapse onto the projection P = [I] - lhat lhat^T (derived, not in the memo):
+    #   m l (e_phi a_phi^T + e_th a_th^T) = -m P,   m l (e_phi b_phi^T + e_th b_th^T) = m P [r~],
+    # so dA = -m P, dB = m ([r~] - lhat n^T), dC = dB^T, dD = m (n n^T - [r~][r~]^T), n = lhat x r
+    lhat = v.scale(1.0 / length, v.sub(r, v.load3(p, po + P_PEND_D)))
+    n = v.cross(lhat, r)
+    dA = v.mscale(-m, v.msub(v.EYE33, v.outer(lhat, lhat)))
+    dB = v.mscale(m, v.msub(v.tilde(r), v.outer(lhat, n)))
+    dC = v.transpose(dB)
+    dD = v.mscale(m, v.msub(v.outer(n, n), v.tilde_tilde_t(r)))
     rt = v.tilde(r)
-    dC = v.mm(rt, dA)  # Eq. 70
-    dD = v.mm(rt, dB)  # Eq. 71
     # relative acceleration r''_PcB left when rDDot_BN = omegaDot = 0
     rpp0 = v.add(lpp0, v.scale(length, v.add(v.scale(c_phi, e_phi), v.scale(c_th, e_th))))
     # Eq. 72 (plus the depletion term -2 mdot r' of memo 001 Eq. 31)

@@ -1,0 +1,36 @@
+# SloshGym/Pointing-v0's default task and the root of every task: it sets every field.
+# Other tasks name a `base` task and state only what differs (slosh_gym/envs/task.py).
+name: pointing
+base: null
+spacecraft: geo_sat_2000kg          # preset name, YAML path or dict (configs/spacecraft/)
+action_mode: torque                 # torque | thrusters | both
+max_torque: 2.0                     # N m per body axis (torque modes)
+thrusters: "rcs_*"                  # glob of the thruster names the agent throttles (thruster modes)
+control_period: 0.2                 # s per env step; inputs are held over it
+integrator_dt: 0.2                  # s per RK4 step; control_period must be a whole multiple
+max_rate_deg_s: 5.0                 # omega observation scale and termination bound
+observe_slosh: false                # append rod directions and rates (privileged critics)
+slosh_rate_scale_deg_s: 10.0        # observation scale of the rod rates
+slosh: true                         # false: slosh masses frozen into their tanks (rigid spacecraft)
+initial:                            # drawn at every reset
+  max_error_deg: 90.0               # rotation of B from the target R: uniform angle, random axis
+  max_rate_deg_s: 0.5               # |omega_BN|: uniform magnitude, random direction
+  slosh_angle_deg: 20.0             # each pendulum's phi and theta: uniform in [-max, max]
+  slosh_rate_deg_s: 2.0             # each pendulum's phi_dot and theta_dot: uniform in [-max, max]
+reward:
+  attitude_weight: 1.0              # w_att (1 - angle / pi)
+  rate_weight: 0.1                  # - w_rate (|omega| / max_rate)^2
+  effort_weight: 0.01               # - w_effort mean(torque action^2, throttle^2)
+  propellant_weight: 10.0           # - w_prop * kg commanded to the agent's thrusters this step
+  bonus: 1.0                        # + bonus while the attitude error is below tolerance_deg
+  tolerance_deg: 1.0
+  termination_penalty: 10.0         # - once when an unrecoverable state ends the episode
+randomization:                      # uniform [lo, hi] drawn at every reset, or null (off)
+  fill_fraction: [0.3, 0.9]         # per tank: propellant / capacity
+  slosh_mass_scale: [0.8, 1.2]      # per pendulum: its share of the tank's propellant
+  slosh_length_scale: [0.8, 1.2]    # per pendulum: rod length
+  slosh_damping_scale: [0.5, 2.0]   # per pendulum: damping matrix
+  inertia_scale: [0.95, 1.05]       # per body axis: hub inertia
+  com_offset_m: [-0.01, 0.01]       # per body axis: added to the hub CoM [m]
+  torque_scale: [0.9, 1.1]          # per body axis: max torque
+  thrust_scale: [0.95, 1.05]        # per thruster: max thrust
