@@ -12,7 +12,7 @@ import numpy as np
 from slosh_gym.dynamics import hub, pendulum, tank, thruster
 from slosh_gym.dynamics import vec3 as v
 from slosh_gym.dynamics.attitude import mrp_rate, mrp_to_dcm
-from slosh_gym.dynamics.jit import inline, jit
+from slosh_gym.dynamics.jit import inline, jit, kernel
 from slosh_gym.dynamics.layout import (
     IP_COUPLED,
     U_THROTTLE,
@@ -103,7 +103,7 @@ def system_mass_props(p, ip, x, w, f, coupled):
     return m_sc, s, s_p, i_sc, i_sc_p
 
 
-@jit
+@kernel
 def equations_of_motion(p, ip, x, u, xdot, w):
     """xdot = f(x, u) for one spacecraft; w is scratch of length ``work_size``."""
     npd = n_pend(ip)
@@ -162,7 +162,7 @@ def equations_of_motion(p, ip, x, u, xdot, w):
     return r_ddot, omega_dot
 
 
-@jit
+@kernel
 def energy_momentum(p, ip, x, out):
     """Fill out[0:12] with orb_energy, rot_energy, orb_ang_mom_N(3), rot_ang_mom_C_N(3),
     lin_mom_N(3), m_sc; memo 000 Eqs. 79-87 generalised to every effector.

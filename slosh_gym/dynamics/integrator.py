@@ -22,7 +22,7 @@ import numpy as np
 from slosh_gym.dynamics import pendulum
 from slosh_gym.dynamics.attitude import mrp_shadow_if_needed
 from slosh_gym.dynamics.equations import equations_of_motion, propellant_flows, work_size
-from slosh_gym.dynamics.jit import jit, pjit
+from slosh_gym.dynamics.jit import inline, jit, kernel, pjit
 from slosh_gym.dynamics.layout import (
     U_THROTTLE,
     X_PEND_MASS,
@@ -43,11 +43,12 @@ NON_FINITE = 1  # the state stopped being finite; the call stops at the last fin
 
 
 
-@jit
+@inline
 def limit_throttle_to_propellant(p, ip, x, u, u_eff, dt, w):
     """u_eff = u with each tank's thrusters scaled down when the tank cannot feed a full step;
     such a tank is flagged (w[f + 2 n_tank + i] = 1) to be emptied exactly after the step."""
-    u_eff[:] = u
+    for k in range(u.shape[0]):
+        u_eff[k] = u[k]
     f = propellant_flows(p, ip, x, u, w)
     nt = n_tank(ip)
     for i in range(nt):
@@ -61,7 +62,7 @@ def limit_throttle_to_propellant(p, ip, x, u, u_eff, dt, w):
             w[f + 2 * nt + i] = 1.0
 
 
-@jit
+@inline
 def post_step(p, ip, x, w):
     """Resets after a full step: tanks that burnt out are exactly empty (also their slosh
     masses; rounding would leave ~1e-17 kg), MRP shadow set, pendulum frames."""
@@ -79,7 +80,7 @@ def post_step(p, ip, x, w):
     mrp_shadow_if_needed(x, X_SIGMA_BN)
 
 
-@jit
+@inline
 def all_finite(x):
     for k in range(x.shape[0]):
         if not math.isfinite(x[k]):
@@ -87,19 +88,10 @@ def all_finite(x):
     return True
 
 
-@jit
-def rk4_advance(p, ip, x, u, dt, n_steps):
-    """Advance x in place by n_steps RK4 steps of dt with inputs u held; returns a status.
-
-    On NON_FINITE, x holds the last finite state (the failing step is discarded)."""
+@kernel
+def rk4_steps(p, ip, x, u, dt, n_steps, k1, k2, k3, k4, xt, u_eff, w):
+    """The RK4 loop of ``rk4_advance`` over caller-provided scratch (no allocation)."""
     nx = x.shape[0]
-    k1 = np.empty(nx)
-    k2 = np.empty(nx)
-    k3 = np.empty(nx)
-    k4 = np.empty(nx)
-    xt = np.empty(nx)
-    u_eff = np.empty(u.shape[0])
-    w = np.empty(work_size(n_pend(ip), n_tank(ip)))
     h2 = 0.5 * dt
     h6 = dt / 6.0
     for _ in range(n_steps):
@@ -118,9 +110,23 @@ def rk4_advance(p, ip, x, u, dt, n_steps):
             xt[k] = x[k] + h6 * (k1[k] + 2.0 * (k2[k] + k3[k]) + k4[k])
         if not all_finite(xt):
             return NON_FINITE
-        x[:] = xt
+        for k in range(nx):
+            x[k] = xt[k]
         post_step(p, ip, x, w)
     return OK
+
+
+@jit
+def rk4_advance(p, ip, x, u, dt, n_steps):
+    """Advance x in place by n_steps RK4 steps of dt with inputs u held; returns a status.
+
+    On NON_FINITE, x holds the last finite state (the failing step is discarded)."""
+    nx = x.shape[0]
+    return rk4_steps(
+        p, ip, x, u, dt, n_steps,
+        np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx),
+        np.empty(u.shape[0]), np.empty(work_size(n_pend(ip), n_tank(ip))),
+    )
 
 
 @pjit

@@ -11,6 +11,9 @@ import numba as nb
 OPTIONS = {"cache": True, "error_model": "numpy"}
 
 jit = nb.njit(**OPTIONS)
+# allocation-free kernels: without the runtime's reference counting (numba issue #2345:
+# incref/decref pairs around every array argument of inlined helpers are not all pruned)
+kernel = nb.njit(_nrt=False, **OPTIONS)
 # small helpers are inlined at numba-IR level: measurably faster than LLVM calls here
 inline = nb.njit(inline="always", **OPTIONS)
 pjit = nb.njit(parallel=True, **OPTIONS)

@@ -1,0 +1,114 @@
+"""Speed of the compiled physics core (figures printed, never asserted).
+
+Prints, on the memo's test case (2 pendulums) and the realistic geo_sat_2000kg preset:
+  * ns per RK4 step for one spacecraft (best of several repeats), and the ratio to a hub-only
+    spacecraft measured in the same run (the effectors' cost relative to the rigid body);
+  * RK4 steps per second in total for batches of 1, 16, 256 and 4096 spacecraft
+    (rk4_advance_batch, numba prange over the machine's cores);
+  * first-call time of a fresh process: to the first step with a warm cache, and with an
+    empty cache (full compile).
+
+Targets on the 2-core reference machine: <= 2 us per RK4 step (2 pendulums), >= 1.5 M
+RK4 steps/s for a batch of 256, <= 0.5 s from a fresh process to the first step (warm cache).
+
+    python benchmarks/bench_dynamics.py [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from slosh_gym.config import load_spacecraft_config, to_dict  # noqa: E402
+from slosh_gym.dynamics.integrator import rk4_advance, rk4_advance_batch  # noqa: E402
+from slosh_gym.spacecraft import Spacecraft  # noqa: E402
+
+
+def ns_per_step(cfg, dt: float, n: int, repeats: int) -> float:
+    sc = Spacecraft(cfg)
+    rk4_advance(sc.p, sc.ip, sc.x, sc.u, dt, 10)
+    best = np.inf
+    for _ in range(repeats):
+        x = sc.x0.copy()
+        t = time.perf_counter()
+        rk4_advance(sc.p, sc.ip, x, sc.u, dt, n)
+        best = min(best, (time.perf_counter() - t) / n)
+    return best * 1e9
+
+
+def batch_rate(cfg, n_env: int, dt: float, steps: int, repeats: int) -> float:
+    sc = Spacecraft(cfg)
+    P = np.tile(sc.p, (n_env, 1))
+    X = np.tile(sc.x0, (n_env, 1))
+    U = np.tile(sc.u, (n_env, 1))
+    status = np.zeros(n_env, dtype=np.int64)
+    rk4_advance_batch(P, sc.ip, X, U, dt, 2, status)
+    best = np.inf
+    for _ in range(repeats):
+        X[:] = sc.x0
+        t = time.perf_counter()
+        rk4_advance_batch(P, sc.ip, X, U, dt, steps, status)
+        best = min(best, time.perf_counter() - t)
+    return n_env * steps / best
+
+
+FIRST_STEP = (
+    "import time; t0 = time.perf_counter(); "
+    "from slosh_gym.spacecraft import Spacecraft; sc = Spacecraft('memo_test_case'); sc.step(1e-3, 1); "
+    "print(time.perf_counter() - t0)"
+)
+
+
+def first_step_seconds(cache_dir: str | None) -> float:
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    if cache_dir:
+        env["NUMBA_CACHE_DIR"] = cache_dir
+    t = time.perf_counter()
+    out = subprocess.run([sys.executable, "-c", FIRST_STEP], env=env, check=True, capture_output=True, text=True)
+    total = time.perf_counter() - t
+    return float(out.stdout.strip().splitlines()[-1]), total
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="fewer repeats (noisier)")
+    args = ap.parse_args()
+    reps = 3 if args.quick else 7
+    print(f"numba {numba.__version__}, {numba.config.NUMBA_NUM_THREADS} threads, {os.cpu_count()} cores")
+
+    memo = to_dict(load_spacecraft_config("memo_test_case"))
+    hub_only = dict(memo, pendulums=[])
+    print("\n-- one spacecraft, ns per RK4 step (best of repeats) --")
+    t_hub = ns_per_step(hub_only, 1e-3, 100_000, reps)
+    print(f"  hub only (reference)           {t_hub:8.0f} ns")
+    for name, cfg in (("memo_test_case (2 pendulums)", memo), ("geo_sat_2000kg (4 pend, 2 tanks)", "geo_sat_2000kg")):
+        t = ns_per_step(cfg, 1e-3, 100_000, reps)
+        print(f"  {name:<32s} {t:8.0f} ns   ({t / t_hub:.2f}x hub only)")
+
+    print("\n-- batch of spacecraft (memo_test_case), total RK4 steps per second --")
+    for n_env in (1, 16, 256, 4096):
+        steps = max(20, 400_000 // n_env)
+        rate = batch_rate(memo, n_env, 1e-3, steps, reps)
+        print(f"  {n_env:5d} spacecraft   {rate / 1e6:7.3f} M steps/s   ({1e9 / rate:7.0f} ns per spacecraft-step)")
+
+    print("\n-- fresh process to the first step --")
+    warm, warm_total = first_step_seconds(None)
+    print(f"  warm cache   {warm:6.3f} s in-process  ({warm_total:.3f} s including interpreter start)")
+    with tempfile.TemporaryDirectory() as d:
+        cold, cold_total = first_step_seconds(d)
+    print(f"  empty cache  {cold:6.3f} s in-process  ({cold_total:.3f} s including interpreter start)")
+
+
+if __name__ == "__main__":
+    main()
