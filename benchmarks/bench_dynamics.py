@@ -8,6 +8,10 @@ Prints, on the memo's test case (2 pendulums) and the realistic geo_sat_2000kg p
   * first-call time of a fresh process: to the first step with a warm cache, and with an
     empty cache (full compile).
 
+Wall-clock figures suffer when the machine is shared; each figure is therefore also given in
+CPU time (thread time for one spacecraft, process time summed over threads for batches),
+which is what the code costs regardless of other load.
+
 Targets on the 2-core reference machine: <= 2 us per RK4 step (2 pendulums), >= 1.5 M
 RK4 steps/s for a batch of 256, <= 0.5 s from a fresh process to the first step (warm cache).
 
@@ -35,32 +39,36 @@ from slosh_gym.dynamics.integrator import rk4_advance, rk4_advance_batch  # noqa
 from slosh_gym.spacecraft import Spacecraft  # noqa: E402
 
 
-def ns_per_step(cfg, dt: float, n: int, repeats: int) -> float:
+def ns_per_step(cfg, dt: float, n: int, repeats: int) -> tuple[float, float]:
+    """(wall, thread-CPU) ns per RK4 step, best of repeats."""
     sc = Spacecraft(cfg)
     rk4_advance(sc.p, sc.ip, sc.x, sc.u, dt, 10)
-    best = np.inf
+    wall = cpu = np.inf
     for _ in range(repeats):
         x = sc.x0.copy()
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.thread_time()
         rk4_advance(sc.p, sc.ip, x, sc.u, dt, n)
-        best = min(best, (time.perf_counter() - t) / n)
-    return best * 1e9
+        wall = min(wall, (time.perf_counter() - t) / n)
+        cpu = min(cpu, (time.thread_time() - c) / n)
+    return wall * 1e9, cpu * 1e9
 
 
-def batch_rate(cfg, n_env: int, dt: float, steps: int, repeats: int) -> float:
+def batch_rate(cfg, n_env: int, dt: float, steps: int, repeats: int) -> tuple[float, float]:
+    """(wall steps/s, CPU ns per spacecraft-step summed over threads), best of repeats."""
     sc = Spacecraft(cfg)
     P = np.tile(sc.p, (n_env, 1))
     X = np.tile(sc.x0, (n_env, 1))
     U = np.tile(sc.u, (n_env, 1))
     status = np.zeros(n_env, dtype=np.int64)
     rk4_advance_batch(P, sc.ip, X, U, dt, 2, status)
-    best = np.inf
+    wall = cpu = np.inf
     for _ in range(repeats):
         X[:] = sc.x0
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         rk4_advance_batch(P, sc.ip, X, U, dt, steps, status)
-        best = min(best, time.perf_counter() - t)
-    return n_env * steps / best
+        wall = min(wall, time.perf_counter() - t)
+        cpu = min(cpu, time.process_time() - c)
+    return n_env * steps / wall, cpu / (n_env * steps) * 1e9
 
 
 FIRST_STEP = (
@@ -90,17 +98,17 @@ def main() -> None:
     memo = to_dict(load_spacecraft_config("memo_test_case"))
     hub_only = dict(memo, pendulums=[])
     print("\n-- one spacecraft, ns per RK4 step (best of repeats) --")
-    t_hub = ns_per_step(hub_only, 1e-3, 100_000, reps)
-    print(f"  hub only (reference)           {t_hub:8.0f} ns")
+    t_hub, c_hub = ns_per_step(hub_only, 1e-3, 100_000, reps)
+    print(f"  {'hub only (reference)':<32s} wall {t_hub:6.0f} ns   cpu {c_hub:6.0f} ns")
     for name, cfg in (("memo_test_case (2 pendulums)", memo), ("geo_sat_2000kg (4 pend, 2 tanks)", "geo_sat_2000kg")):
-        t = ns_per_step(cfg, 1e-3, 100_000, reps)
-        print(f"  {name:<32s} {t:8.0f} ns   ({t / t_hub:.2f}x hub only)")
+        t, c = ns_per_step(cfg, 1e-3, 100_000, reps)
+        print(f"  {name:<32s} wall {t:6.0f} ns   cpu {c:6.0f} ns   ({c / c_hub:.2f}x hub only, cpu)")
 
     print("\n-- batch of spacecraft (memo_test_case), total RK4 steps per second --")
     for n_env in (1, 16, 256, 4096):
         steps = max(20, 400_000 // n_env)
-        rate = batch_rate(memo, n_env, 1e-3, steps, reps)
-        print(f"  {n_env:5d} spacecraft   {rate / 1e6:7.3f} M steps/s   ({1e9 / rate:7.0f} ns per spacecraft-step)")
+        rate, cpu = batch_rate(memo, n_env, 1e-3, steps, reps)
+        print(f"  {n_env:5d} spacecraft   wall {rate / 1e6:6.3f} M steps/s   cpu {cpu:6.0f} ns per spacecraft-step")
 
     print("\n-- fresh process to the first step --")
     warm, warm_total = first_step_seconds(None)

@@ -15,6 +15,7 @@ from slosh_gym.dynamics.attitude import mrp_rate, mrp_to_dcm
 from slosh_gym.dynamics.jit import inline, jit, kernel
 from slosh_gym.dynamics.layout import (
     IP_COUPLED,
+    P_THR_R,
     U_THROTTLE,
     U_TORQUE_B,
     X_OMEGA_BN_B,
@@ -103,6 +104,36 @@ def system_mass_props(p, ip, x, w, f, coupled):
     return m_sc, s, s_p, i_sc, i_sc_p
 
 
+@inline
+def feed_line_torque(p, ip, x, w, f, k, omega, q):
+    """Rate of the angular momentum of the propellant flowing to thruster k (not in memo 001).
+
+    Memo 001 keeps the linear momentum of the propellant on its way from a source p (the tank's
+    fuel CoM, each attached slosh mass) to the nozzle, q_p (r_N - r_p), in Eq. 28 but leaves its
+    angular momentum about B, q_p r_p x r_N for a straight feed line, out of H (Eq. 39); without
+    it the fully coupled equations depend on where B is placed. Its rate enters Eq. 53 as
+
+        dL = -sum_p q_p (r_p' x r_N + w x (r_p x r_N)),   q_p = q m_p / M_tank   (derived)
+
+    With it, accelerations are invariant under moving B (tests/test_basilisk_validation.py)."""
+    i = thr_tank(ip, k)
+    nt = n_tank(ip)
+    total = w[f + nt + i]
+    if total <= 0.0:
+        return v.ZERO3
+    r_n = v.load3(p, p_thr(ip, k) + P_THR_R)
+    xo = x_tank(ip, i)
+    m = x[xo + X_TANK_MASS]
+    r, rp, _, _, _ = tank.fuel_state(p, p_tank(ip, i), tank_model(ip, i), m, share_rate(w, f, nt, i, m))
+    h_rate = v.scale(m, v.add(v.cross(rp, r_n), v.cross(omega, v.cross(r, r_n))))
+    for j in range(n_pend(ip)):
+        if pend_tank(ip, j) == i:
+            m = x[x_pend(ip, j) + X_PEND_MASS]
+            _, _, _, _, _, r, rp, _ = pendulum.cached_kinematics(w, j * W_PEND_SIZE)
+            h_rate = v.add(h_rate, v.scale(m, v.add(v.cross(rp, r_n), v.cross(omega, v.cross(r, r_n)))))
+    return v.scale(-q / total, h_rate)
+
+
 @kernel
 def equations_of_motion(p, ip, x, u, xdot, w):
     """xdot = f(x, u) for one spacecraft; w is scratch of length ``work_size``."""
@@ -143,6 +174,9 @@ def equations_of_motion(p, ip, x, u, xdot, w):
             dvT, dvR = thruster.contributions(p, p_thr(ip, k), throttle, omega, coupled)
             vT = v.add(vT, dvT)
             vR = v.add(vR, dvR)
+            if coupled:
+                q = thruster.flow(p, p_thr(ip, k), throttle)
+                vR = v.add(vR, feed_line_torque(p, ip, x, w, f, k, omega, q))
 
     r_ddot, omega_dot = hub.solve(A, B, C, D, vT, vR)
 
