@@ -120,10 +120,17 @@ def test_long_run_with_random_inputs_stays_finite_and_bounded() -> None:
     """Two simulated hours of the realistic vehicle under random torques and RCS pulses."""
     sc = Spacecraft("geo_sat_2000kg")
     rng = np.random.default_rng(7)
+    c = sc.mass_properties()["r_CB_B"]
+    arms = [np.linalg.norm(np.cross(np.array(t.r_ThB_B) - c, t.direction)) * t.max_thrust
+            for t in sc.config.thrusters]
+    impulse = 0.0  # upper bound of the angular impulse applied about the CoM
     for _ in range(720):  # 720 x 10 s
         throttle = (rng.random(sc.n_thrusters) < 0.05) * rng.random(sc.n_thrusters)
         throttle[0] = 0.0  # main engine off
-        sc.step(0.05, 200, torque_B=rng.normal(size=3) * 0.5, throttle=throttle)
+        torque = rng.normal(size=3) * 0.5
+        sc.step(0.05, 200, torque_B=torque, throttle=throttle)
+        impulse += 10.0 * (np.linalg.norm(torque) + float(np.dot(throttle, arms)))
     assert np.all(np.isfinite(sc.x))
-    assert np.linalg.norm(sc.omega_BN_B) < 1.0
+    # |H_C| can only have grown by the applied angular impulse (1.1x: the CoM moves a little)
+    assert np.linalg.norm(sc.energy_momentum()["rot_ang_mom_C_N"]) <= 1.1 * impulse
     assert np.all(sc.propellant_masses() >= 0.0)
