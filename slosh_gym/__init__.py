@@ -1,0 +1,30 @@
+"""slosh_gym: Gymnasium environments for spacecraft attitude control with fuel slosh and
+depleting propellant.
+
+Importing the package registers the environments and imports nothing heavier than
+Gymnasium (the entry points load on ``gym.make``)::
+
+    import gymnasium as gym
+    import slosh_gym  # noqa: F401
+
+    env = gym.make("SloshGym/Pointing-v0")
+    envs = gym.make_vec("SloshGym/Pointing-v0", num_envs=64)  # the native batched vector env
+"""
+
+from gymnasium.envs.registration import register, registry
+
+# id: (single env, native vector env, max_episode_steps), modules under slosh_gym.envs
+ENVIRONMENTS = {
+    "SloshGym/Pointing-v0": ("pointing:PointingEnv", "vector:PointingVectorEnv", 600),
+    "SloshGym/Burn-v0": ("burn:BurnEnv", "vector:BurnVectorEnv", 1000),
+}
+
+
+def _register() -> None:
+    for env_id, (entry, vector_entry, steps) in ENVIRONMENTS.items():
+        if env_id not in registry:  # a re-import must not re-register
+            register(id=env_id, entry_point=f"slosh_gym.envs.{entry}",
+                     vector_entry_point=f"slosh_gym.envs.{vector_entry}", max_episode_steps=steps)
+
+
+_register()

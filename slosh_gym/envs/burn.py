@@ -1,0 +1,107 @@
+"""SloshGym/Burn-v0: hold the thrust axis on the commanded delta-V through a main-engine burn."""
+
+from __future__ import annotations
+
+from slosh_gym.envs import kernels
+from slosh_gym.envs.core import SloshEnv
+
+
+class BurnEnv(SloshEnv):
+    """
+    ## Description
+
+    A delta-V burn. The main engine (`task.burn.engine`, default `main_engine` of the
+    `geo_sat_2000kg` preset, 400 N along +b3) fires for `task.burn.duration` (default 60 s,
+    about 13 m/s). The agent keeps the thrust axis on the commanded delta-V direction with
+    torque actuators and/or the RCS thrusters while the thrust acceleration drives the slosh
+    masses and the engine's depletion of its tank moves the centre of mass off the thrust
+    line (the engine's torque grows through the burn; a fill imbalance between the tanks
+    already offsets it at the start). The achieved delta-V and its direction error are
+    reported every step, so they are there at the end of the episode.
+
+    ## Dynamics
+
+    As `PointingEnv`: the physics core (`slosh_gym.dynamics`), RK4 at `integrator_dt`
+    (default 0.2 s), inputs held over each `control_period` (default 0.2 s), no gravity.
+    The engine's throttle is `task.burn.throttle` for the whole episode.
+
+    ## Action Space
+
+    `Box(-1, 1, (n,), float32)` as in `PointingEnv` (`torque`, `thrusters` or `both`;
+    throttle = (a + 1) / 2, so -1 is off). The default mode is `both`: 3 torques (max 2 N m)
+    then the 12 RCS throttles (`thrusters: "rcs_*"`, which must not match the engine), 15
+    components; the all-off action is `[0, 0, 0, -1, ..., -1]`. Actions outside [-1, 1] are
+    clipped; NaN or infinite components raise `ValueError`.
+
+    ## Observation Space
+
+    `Box(float32)` with finite bounds; T tanks, A action components, P pendulums (default 24
+    components):
+
+    | index      | observation                                                     | range   |
+    |------------|-----------------------------------------------------------------|---------|
+    | 0-2        | commanded delta-V direction in B, unit vector (on target: the thrust axis) | [-1, 1] |
+    | 3-5        | omega_BN_B / max_rate, clipped                                  | [-1, 1] |
+    | 6..5+T     | fuel fraction per tank: (its propellant + its slosh masses) / capacity | [0, 1] |
+    | 6+T        | burn time remaining / duration                                  | [0, 1]  |
+    | next A     | previous action, clipped (zeros after a reset)                  | [-1, 1] |
+    | next 6P    | only with `observe_slosh`: per pendulum, rod direction, rod rate | [-1, 1] |
+
+    Scales as in `PointingEnv` (max_rate: `max_rate_deg_s`, default 3 deg/s here).
+    Roll about the thrust axis is free: the observation and the reward do not depend on it.
+
+    ## Rewards
+
+    As `PointingEnv` with theta the angle between the thrust axis and the commanded delta-V
+    direction [rad]:
+
+    *r = w_att (1 - theta / pi) - w_rate (omega / max_rate)^2 - w_effort e - w_prop m
+    + bonus [theta < tolerance] - penalty [unrecoverable]*
+
+    where m counts only the agent's thrusters (not the engine). Burn defaults: tolerance
+    0.5 deg, the other weights as Pointing's. Every term is in `info` (`reward_*`).
+
+    ## Starting State
+
+    Drawn from `self.np_random` at every reset: a uniformly random frame R and the commanded
+    direction d_N = R's image of the thrust axis; B rotated from R by an angle uniform in
+    [0, max_error_deg] (default 5) about a random axis, so the thrust axis starts at most that
+    far off d_N; body rates up to 0.2 deg/s; slosh angles up to 10 deg and rates up to
+    1 deg/s; domain randomisation as Pointing's with tank fills in [0.5, 0.8] and a hub CoM
+    offset of up to 5 mm per axis.
+
+    ## Episode End
+
+    - Termination: the burn is complete after duration / control_period steps (300 by
+      default; `info["termination"] == "burn_complete"`, no penalty); or unrecoverable, with
+      the penalty: |omega_BN| > max_rate_deg_s (default 3 deg/s, `"rate_limit"`), the
+      engine's tank is empty or, in `thrusters` mode, every tank feeding the agent's thrusters
+      is (`"propellant_exhausted"`).
+    - Truncation: the time limit of 1000 steps (`max_episode_steps`), a safety net for long
+      burns; raise it for burns longer than 200 s.
+
+    ## Arguments
+
+    ```python
+    env = gym.make("SloshGym/Burn-v0", render_mode=None, spacecraft=None, task=None, **overrides)
+    ```
+
+    As `PointingEnv`; the default task is `burn` (`configs/tasks/burn.yaml`, based on
+    `pointing`), and a task for this env must have a `burn` section (`engine`, `duration`
+    [s, a whole number of control periods], `throttle` in (0, 1]). Frames (`rgb_array`,
+    `human`) show the thrust axis and the commanded direction instead of the target axes.
+
+    ## Info
+
+    As `PointingEnv` (`attitude_error_deg` is theta), plus every step and reset:
+    `delta_v_achieved` (|v_C - v_C0| [m/s], the inertial velocity change of the centre of mass
+    since the reset) and `delta_v_direction_error_deg` (angle of that change from the
+    commanded direction; 0 before any change).
+
+    ## Version History
+
+    * v0: Initial version.
+    """
+
+    kind = kernels.BURN
+    default_task = "burn"

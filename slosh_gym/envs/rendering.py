@@ -1,0 +1,157 @@
+"""Frames of the environments with matplotlib (imported only when a ``Renderer`` is made).
+
+A 3D view in the inertial frame N: the hub as a box with its body axes b1, b2, b3 (solid red,
+green, blue), the target frame's axes (dashed, Pointing) or the thrust axis (solid black) and
+the commanded delta-V direction (dashed magenta, Burn), each tank as three great circles
+shaded by its fill, and each slosh mass on its rod from the tank centre.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from slosh_gym.dynamics import layout as L
+from slosh_gym.dynamics import pendulum
+from slosh_gym.dynamics.attitude import mrp_to_dcm
+from slosh_gym.envs import kernels as K
+
+if TYPE_CHECKING:
+    from slosh_gym.envs.core import TaskModel
+
+AXIS_COLOURS = ("tab:red", "tab:green", "tab:blue")
+EDGES = [(a, b) for a in range(8) for b in range(a + 1, 8) if bin(a ^ b).count("1") == 1]
+CIRCLE = np.linspace(0.0, 2.0 * np.pi, 49)
+
+
+def hub_box(model: TaskModel) -> np.ndarray:
+    """The 8 corners (B components) of a box around the hub CoM, tanks and thrusters."""
+    sc = model.spacecraft_config
+    pts = np.array([sc.hub.r_BcB_B, *(t.r_TB_B for t in sc.tanks), *(t.r_ThB_B for t in sc.thrusters)])
+    lo, hi = pts.min(axis=0) - 0.2, pts.max(axis=0) + 0.2
+    return np.array([[(lo, hi)[i][0], (lo, hi)[j][1], (lo, hi)[k][2]] for i in (0, 1) for j in (0, 1) for k in (0, 1)])
+
+
+def scene(model: TaskModel, p: np.ndarray, x: np.ndarray, ep: np.ndarray, obs: np.ndarray, out: np.ndarray,
+          time: float) -> dict[str, Any]:
+    """What is drawn of one spacecraft: geometry in N components about B's origin, captions."""
+    sc = model.spacecraft_config
+    dcm_nb = np.array(mrp_to_dcm(tuple(x[L.X_SIGMA_BN:L.X_SIGMA_BN + 3]))).reshape(3, 3).T
+    hinges = np.zeros((model.n_pend, 3))
+    masses = np.zeros((model.n_pend, 3))
+    for j in range(model.n_pend):
+        po = L.p_pend(model.ip, j)
+        hinges[j] = p[po + L.P_PEND_D:po + L.P_PEND_D + 3]
+        masses[j] = pendulum.kinematics(p, po, x, L.x_pend(model.ip, j))[5]  # r_PcB: the mass
+    box = hub_box(model)
+    drawn: dict[str, Any] = {
+        "title": f"{model.env_id}   t = {time:.1f} s",
+        "caption": (f"error {out[K.OUT_ERROR_DEG]:.2f} deg   rate {out[K.OUT_RATE_DEG_S]:.3f} deg/s   "
+                    f"propellant used {out[K.OUT_PROP_USED]:.2f} kg"),
+        "extent": float(np.linalg.norm(box, axis=1).max()),
+        "body_axes_N": dcm_nb.T.copy(),
+        "hub_box_N": box @ dcm_nb.T,
+        "tanks_N": np.array([t.r_TB_B for t in sc.tanks]).reshape(-1, 3) @ dcm_nb.T,
+        "tank_radii": [t.radius for t in sc.tanks],
+        "tank_fill": obs[6:6 + model.n_tank].tolist(),
+        "hinges_N": hinges @ dcm_nb.T,
+        "slosh_N": masses @ dcm_nb.T,
+    }
+    parts = "orange: tanks   purple: slosh masses"
+    if model.kind == K.POINTING:
+        drawn["legend"] = f"solid red, green, blue: body axes   dashed: target axes   {parts}"
+        drawn["target_axes_N"] = np.array([K.quat_rotate(tuple(ep[K.EP_Q_RN:K.EP_Q_RN + 4]), tuple(e))
+                                           for e in np.eye(3)])
+    else:
+        drawn["legend"] = f"red, green: b1, b2   black: thrust axis   magenta: delta-V   {parts}"
+        drawn["thrust_axis_N"] = dcm_nb @ model.kp[K.KP_AXIS:K.KP_AXIS + 3]
+        drawn["delta_v_direction_N"] = ep[K.EP_D_N:K.EP_D_N + 3].copy()
+    return drawn
+
+
+class Renderer:
+    """Draws the current state of one spacecraft as an RGB frame or into a window."""
+
+    def __init__(self, mode: str, fps: float, size_px: int = 480) -> None:
+        import matplotlib
+
+        self.mode = mode
+        self.fps = fps
+        dpi = 96
+        figsize = (size_px / dpi, size_px / dpi)
+        if mode == "human":
+            import matplotlib.pyplot as plt
+            from matplotlib.backends import BackendFilter, backend_registry
+
+            self._plt = plt
+            self.figure = plt.figure(figsize=figsize, dpi=dpi)
+            self._window = matplotlib.get_backend().lower() not in backend_registry.list_builtin(
+                BackendFilter.NON_INTERACTIVE)
+            if self._window:
+                plt.show(block=False)
+        else:
+            from matplotlib.backends.backend_agg import FigureCanvasAgg
+            from matplotlib.figure import Figure
+
+            self.figure = Figure(figsize=figsize, dpi=dpi)
+            FigureCanvasAgg(self.figure)
+        self.axes = self.figure.add_subplot(projection="3d")
+        self.figure.subplots_adjust(left=0.0, right=1.0, bottom=0.08, top=0.92)
+        self._title = self.figure.text(0.5, 0.96, "", ha="center", va="center", fontsize=10)
+        self._caption = self.figure.text(0.5, 0.05, "", ha="center", va="center", fontsize=8)
+        self._legend = self.figure.text(0.5, 0.018, "", ha="center", va="center", fontsize=7, color="0.35")
+
+    def draw(self, model: TaskModel, p: np.ndarray, x: np.ndarray, ep: np.ndarray, obs: np.ndarray,
+             out: np.ndarray, time: float) -> np.ndarray | None:
+        """Draw the state; returns the (H, W, 3) uint8 frame in ``rgb_array`` mode."""
+        drawn = scene(model, p, x, ep, obs, out, time)
+        ax = self.axes
+        ax.cla()
+        ext = drawn["extent"]
+        for set_lim in (ax.set_xlim, ax.set_ylim, ax.set_zlim):
+            set_lim(-ext, ext)
+        ax.set_box_aspect((1.0, 1.0, 1.0))
+        ax.set_xlabel("n1")
+        ax.set_ylabel("n2")
+        ax.set_zlabel("n3")
+        self._title.set_text(drawn["title"])
+        self._caption.set_text(drawn["caption"])
+        self._legend.set_text(drawn["legend"])
+
+        box = drawn["hub_box_N"]
+        for a, b in EDGES:
+            ax.plot(*np.stack([box[a], box[b]]).T, color="0.4", linewidth=0.8)
+        for axis, colour in zip(drawn["body_axes_N"], AXIS_COLOURS, strict=True):
+            self._arrow(axis * ext, colour, "-")
+        for axis, colour in zip(drawn.get("target_axes_N", ()), AXIS_COLOURS, strict=False):
+            self._arrow(axis * ext, colour, "--")
+        if "thrust_axis_N" in drawn:
+            self._arrow(drawn["thrust_axis_N"] * ext, "black", "-")
+            self._arrow(drawn["delta_v_direction_N"] * ext, "magenta", "--")
+
+        body = drawn["body_axes_N"]
+        for centre, radius, fill in zip(drawn["tanks_N"], drawn["tank_radii"], drawn["tank_fill"], strict=True):
+            for i, j in ((0, 1), (1, 2), (2, 0)):
+                ring = centre + radius * (np.outer(np.cos(CIRCLE), body[i]) + np.outer(np.sin(CIRCLE), body[j]))
+                ax.plot(*ring.T, color="tab:orange", alpha=0.25 + 0.75 * fill, linewidth=0.8)
+        for hinge, mass in zip(drawn["hinges_N"], drawn["slosh_N"], strict=True):
+            ax.plot(*np.stack([hinge, mass]).T, color="tab:purple", linewidth=1.2)
+        if len(drawn["slosh_N"]):
+            ax.scatter(*drawn["slosh_N"].T, color="tab:purple", s=25, depthshade=False)
+
+        canvas = self.figure.canvas
+        canvas.draw()
+        if self.mode == "rgb_array":
+            return np.asarray(canvas.buffer_rgba())[..., :3].copy()
+        if self._window:
+            canvas.flush_events()
+            self._plt.pause(1.0 / self.fps)
+        return None
+
+    def _arrow(self, tip: np.ndarray, colour: str, style: str) -> None:
+        self.axes.plot([0.0, tip[0]], [0.0, tip[1]], [0.0, tip[2]], color=colour, linestyle=style, linewidth=1.5)
+
+    def close(self) -> None:
+        if self.mode == "human":
+            self._plt.close(self.figure)

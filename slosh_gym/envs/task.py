@@ -1,0 +1,287 @@
+"""Task configuration of the environments: one schema, validated once at the boundary.
+
+A task is a YAML file in ``configs/tasks/`` (named without ``.yaml``), a YAML path or a dict.
+Every task extends a ``base`` task (default: the environment's own default task) by a deep
+merge — nested sections merge key by key, everything else replaces — and keyword overrides
+merge last, so a task states only what differs::
+
+    gym.make("SloshGym/Pointing-v0", task="pointing_easy", max_torque=5.0, reward={"bonus": 2.0})
+
+``configs/tasks/pointing.yaml`` is the root (``base: null``) and documents every field.
+Invalid values raise ``ValueError`` naming the field, e.g.
+``task.reward.rate_weight: must be >= 0 (got -1.0)``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from slosh_gym.config import (
+    CONFIG_DIR,
+    SpacecraftConfig,
+    _fail,
+    _keys,
+    _non_negative,
+    _number,
+    _positive,
+    load_spacecraft_config,
+)
+
+ACTION_MODES = ("torque", "thrusters", "both")
+TASK_DIR = CONFIG_DIR / "tasks"
+Range = tuple[float, float]
+
+
+@dataclass(frozen=True)
+class InitialConfig:
+    """Initial-state distribution, drawn at every reset."""
+
+    max_error_deg: float  # rotation of B from the target frame R: uniform angle in [0, max], random axis
+    max_rate_deg_s: float  # |omega_BN|: uniform in [0, max], random direction
+    slosh_angle_deg: float  # each pendulum's phi and theta: uniform in [-max, max]
+    slosh_rate_deg_s: float  # each pendulum's phi_dot and theta_dot: uniform in [-max, max]
+
+
+@dataclass(frozen=True)
+class RewardConfig:
+    """Weights of the reward terms (formula in the environment docstrings)."""
+
+    attitude_weight: float
+    rate_weight: float
+    effort_weight: float
+    propellant_weight: float  # per kg commanded to the agent's thrusters
+    bonus: float  # per step with the attitude error below tolerance_deg
+    tolerance_deg: float
+    termination_penalty: float  # once, when an unrecoverable state ends the episode
+
+
+@dataclass(frozen=True)
+class RandomizationConfig:
+    """Per-reset domain randomisation: each entry is a uniform range [lo, hi] or None (off)."""
+
+    fill_fraction: Range | None  # per tank: propellant / capacity
+    slosh_mass_scale: Range | None  # per pendulum: its share of the tank's propellant
+    slosh_length_scale: Range | None  # per pendulum: rod length
+    slosh_damping_scale: Range | None  # per pendulum: damping matrix
+    inertia_scale: Range | None  # per body axis: hub inertia I -> S I S, S = diag(sqrt(s))
+    com_offset_m: Range | None  # per body axis: added to the hub CoM r_BcB_B [m]
+    torque_scale: Range | None  # per body axis: max torque
+    thrust_scale: Range | None  # per thruster: max thrust
+
+
+@dataclass(frozen=True)
+class BurnConfig:
+    """The delta-V burn of SloshGym/Burn-v0."""
+
+    engine: str  # thruster name of the main engine; its direction is the thrust axis
+    duration: float  # [s], a whole number of control periods; the episode ends with the burn
+    throttle: float  # engine throttle in (0, 1] during the burn
+
+
+@dataclass(frozen=True)
+class TaskConfig:
+    name: str
+    spacecraft: SpacecraftConfig
+    action_mode: str  # one of ACTION_MODES
+    max_torque: float  # [N m] per body axis, before randomisation
+    thrusters: str  # glob pattern (fnmatch) of the thruster names the agent throttles
+    control_period: float  # [s] per env step
+    integrator_dt: float  # [s] RK4 step; control_period is a whole multiple of it
+    max_rate_deg_s: float  # observation scale of omega and termination bound
+    observe_slosh: bool  # append the slosh state to the observation (privileged critics)
+    slosh_rate_scale_deg_s: float  # observation scale of the rod rates
+    slosh: bool  # False: slosh masses frozen into their tanks' propellant (rigid spacecraft)
+    initial: InitialConfig
+    reward: RewardConfig
+    randomization: RandomizationConfig
+    burn: BurnConfig | None
+
+    @property
+    def substeps(self) -> int:
+        """RK4 steps per env step."""
+        return round(self.control_period / self.integrator_dt)
+
+
+# --------------------------------------------------------------------------------------------
+# loading and merging
+
+
+def _read(name_or_path: str | Path) -> dict[str, Any]:
+    path = Path(name_or_path)
+    if not path.suffix and not path.exists():
+        path = TASK_DIR / f"{name_or_path}.yaml"
+        if not path.exists():
+            names = sorted(p.stem for p in TASK_DIR.glob("*.yaml"))
+            raise ValueError(f"task: unknown task {str(name_or_path)!r}; tasks: {names}")
+    if not path.exists():
+        raise ValueError(f"task: no such file {str(path)!r}")
+    with open(path) as fh:
+        data = yaml.safe_load(fh) or {}
+    if not isinstance(data, Mapping):
+        raise _fail("task", f"{path} must hold a mapping", type(data).__name__)
+    return dict(data)
+
+
+def merge(base: Mapping[str, Any], changes: Mapping[str, Any]) -> dict[str, Any]:
+    """Deep merge: mappings merge key by key, other values (and ``spacecraft``) replace."""
+    out = dict(base)
+    for key, value in changes.items():
+        if key != "spacecraft" and isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
+            out[key] = merge(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def resolve(source: str | Path | Mapping[str, Any], default: str, seen: tuple[str, ...] = ()) -> dict[str, Any]:
+    """The complete task dict of ``source``, merged over its chain of ``base`` tasks."""
+    data = dict(source) if isinstance(source, Mapping) else _read(source)
+    base = data.pop("base", default)
+    if base is None:
+        return data
+    if not isinstance(base, str):
+        raise _fail("task.base", "must be a task name, a YAML path or null", base)
+    if base in seen:
+        raise ValueError(f"task.base: cycle of base tasks {[*seen, base]}")
+    return merge(resolve(base, default, (*seen, base)), data)
+
+
+def load_task_config(
+    source: str | Path | Mapping[str, Any] | None,
+    default: str,
+    spacecraft: str | Path | Mapping[str, Any] | SpacecraftConfig | None = None,
+    **overrides: Any,
+) -> TaskConfig:
+    """A validated task: ``source`` (None: ``default``) over its base, then the overrides."""
+    data = resolve(default if source is None else source, default)
+    if spacecraft is not None:
+        overrides["spacecraft"] = spacecraft
+    return parse(merge(data, overrides))
+
+
+# --------------------------------------------------------------------------------------------
+# validation
+
+
+def _bool(path: str, value: Any) -> bool:
+    if not isinstance(value, bool):
+        raise _fail(path, "must be true or false", value)
+    return value
+
+
+def _between(path: str, value: Any, lo: float, hi: float) -> float:
+    value = _number(path, value)
+    if not lo <= value <= hi:
+        raise _fail(path, f"must lie in [{lo}, {hi}]", value)
+    return value
+
+
+def _range(path: str, value: Any, lo: float = -math.inf, hi: float = math.inf, positive: bool = False) -> Range | None:
+    if value is None:
+        return None
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 2:
+        raise _fail(path, "must be null or a range [lo, hi]", value)
+    a, b = (_number(f"{path}[{k}]", v) for k, v in enumerate(value))
+    if a > b:
+        raise _fail(path, "must have lo <= hi", list(value))
+    if positive and a <= 0.0:
+        raise _fail(f"{path}[0]", "must be > 0", a)
+    if a < lo or b > hi:
+        raise _fail(path, f"must lie within [{lo}, {hi}]", list(value))
+    return a, b
+
+
+def _section(path: str, data: Any, cls: type) -> Mapping[str, Any]:
+    names = set(cls.__dataclass_fields__)
+    return _keys(path, data, names, names)
+
+
+def _parse_initial(d: Any, max_rate: float) -> InitialConfig:
+    d = _section("task.initial", d, InitialConfig)
+    rate = _non_negative("task.initial.max_rate_deg_s", d["max_rate_deg_s"])
+    if rate >= max_rate:
+        raise _fail("task.initial.max_rate_deg_s", f"must be < max_rate_deg_s ({max_rate})", rate)
+    return InitialConfig(
+        max_error_deg=_between("task.initial.max_error_deg", d["max_error_deg"], 0.0, 180.0),
+        max_rate_deg_s=rate,
+        slosh_angle_deg=_between("task.initial.slosh_angle_deg", d["slosh_angle_deg"], 0.0, 45.0),
+        slosh_rate_deg_s=_non_negative("task.initial.slosh_rate_deg_s", d["slosh_rate_deg_s"]),
+    )
+
+
+def _parse_reward(d: Any) -> RewardConfig:
+    d = _section("task.reward", d, RewardConfig)
+    out = {k: _non_negative(f"task.reward.{k}", d[k]) for k in d}
+    out["tolerance_deg"] = _positive("task.reward.tolerance_deg", d["tolerance_deg"])
+    return RewardConfig(**out)
+
+
+def _parse_randomization(d: Any) -> RandomizationConfig:
+    d = _section("task.randomization", d, RandomizationConfig)
+    p = "task.randomization."
+    return RandomizationConfig(
+        fill_fraction=_range(p + "fill_fraction", d["fill_fraction"], hi=1.0, positive=True),
+        slosh_mass_scale=_range(p + "slosh_mass_scale", d["slosh_mass_scale"], positive=True),
+        slosh_length_scale=_range(p + "slosh_length_scale", d["slosh_length_scale"], positive=True),
+        slosh_damping_scale=_range(p + "slosh_damping_scale", d["slosh_damping_scale"], lo=0.0),
+        inertia_scale=_range(p + "inertia_scale", d["inertia_scale"], positive=True),
+        com_offset_m=_range(p + "com_offset_m", d["com_offset_m"]),
+        torque_scale=_range(p + "torque_scale", d["torque_scale"], positive=True),
+        thrust_scale=_range(p + "thrust_scale", d["thrust_scale"], positive=True),
+    )
+
+
+def _multiple(path: str, value: float, unit: float, unit_name: str) -> None:
+    n = value / unit
+    if abs(n - round(n)) > 1e-9 * max(1.0, n) or round(n) < 1:
+        raise _fail(path, f"must be a whole multiple of {unit_name} ({unit})", value)
+
+
+def _parse_burn(d: Any, control_period: float) -> BurnConfig | None:
+    if d is None:
+        return None
+    d = _section("task.burn", d, BurnConfig)
+    duration = _positive("task.burn.duration", d["duration"])
+    _multiple("task.burn.duration", duration, control_period, "control_period")
+    throttle = _number("task.burn.throttle", d["throttle"])
+    if not 0.0 < throttle <= 1.0:
+        raise _fail("task.burn.throttle", "must lie in (0, 1]", throttle)
+    return BurnConfig(engine=str(d["engine"]), duration=duration, throttle=throttle)
+
+
+def parse(data: Mapping[str, Any]) -> TaskConfig:
+    """Validate a complete task dict into a ``TaskConfig``."""
+    fields = set(TaskConfig.__dataclass_fields__)
+    d = _keys("task", data, fields, fields - {"burn"})
+    mode = d["action_mode"]
+    if mode not in ACTION_MODES:
+        raise _fail("task.action_mode", f"must be one of {list(ACTION_MODES)}", mode)
+    if not isinstance(d["thrusters"], str):
+        raise _fail("task.thrusters", "must be a glob pattern of thruster names", d["thrusters"])
+    period = _positive("task.control_period", d["control_period"])
+    dt = _positive("task.integrator_dt", d["integrator_dt"])
+    _multiple("task.control_period", period, dt, "integrator_dt")
+    max_rate = _positive("task.max_rate_deg_s", d["max_rate_deg_s"])
+    return TaskConfig(
+        name=str(d["name"]),
+        spacecraft=load_spacecraft_config(d["spacecraft"]),
+        action_mode=mode,
+        max_torque=_positive("task.max_torque", d["max_torque"]),
+        thrusters=d["thrusters"],
+        control_period=period,
+        integrator_dt=dt,
+        max_rate_deg_s=max_rate,
+        observe_slosh=_bool("task.observe_slosh", d["observe_slosh"]),
+        slosh_rate_scale_deg_s=_positive("task.slosh_rate_scale_deg_s", d["slosh_rate_scale_deg_s"]),
+        slosh=_bool("task.slosh", d["slosh"]),
+        initial=_parse_initial(d["initial"], max_rate),
+        reward=_parse_reward(d["reward"]),
+        randomization=_parse_randomization(d["randomization"]),
+        burn=_parse_burn(d.get("burn"), period),
+    )

@@ -1,0 +1,111 @@
+"""SloshGym/Burn-v0: the burn, its delta-V report, the thrust-axis error and its termination."""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import slosh_gym  # noqa: F401  (registers the environments)
+from slosh_gym.dynamics import layout as L
+from slosh_gym.envs import BurnEnv
+from tests.test_envs_config import NO_RANDOMIZATION
+from tests.test_envs_pointing import STILL, dcm, mrp_of, rotation_about
+
+G0 = 9.80665
+
+
+def com_velocity(env: BurnEnv) -> np.ndarray:
+    em = env.spacecraft.energy_momentum()
+    return em["lin_mom_N"] / env.spacecraft.mass_properties()["mass"]
+
+
+def test_the_burn_ends_the_episode_after_its_duration() -> None:
+    env = gym.make("SloshGym/Burn-v0", burn={"duration": 4.0})
+    obs, _ = env.reset(seed=0)
+    remaining = [obs[8]]
+    off = np.concatenate([np.zeros(3), -np.ones(12)])
+    terminated = truncated = False
+    while not (terminated or truncated):
+        obs, _, terminated, truncated, info = env.step(off)
+        remaining.append(obs[8])
+    assert len(remaining) == 21 and terminated and not truncated
+    assert info["termination"] == "burn_complete" and info["reward_termination"] == 0.0
+    np.testing.assert_allclose(remaining, np.linspace(1.0, 0.0, 21), atol=1e-6)
+
+
+def test_delta_v_is_the_com_velocity_change_and_follows_the_rocket_equation() -> None:
+    env = BurnEnv(action_mode="torque", slosh=False, initial=STILL, randomization=NO_RANDOMIZATION,
+                  burn={"duration": 10.0})
+    env.reset(seed=3)
+    v0, m0 = com_velocity(env), env.spacecraft.mass_properties()["mass"]
+    terminated = False
+    while not terminated:
+        _, _, terminated, _, info = env.step(np.zeros(3))
+    dv = com_velocity(env) - v0
+    m1 = env.spacecraft.mass_properties()["mass"]
+    engine = env.spacecraft.config.thrusters[env.model.engine]
+    assert info["delta_v_achieved"] == pytest.approx(np.linalg.norm(dv), rel=1e-9)
+    assert info["delta_v_achieved"] == pytest.approx(engine.isp * G0 * math.log(m0 / m1), rel=1e-5)
+    assert info["propellant_used_kg"] == pytest.approx(m0 - m1, rel=1e-9)
+    assert info["propellant_used_kg"] == pytest.approx(engine.max_thrust / (engine.isp * G0) * 10.0, rel=1e-9)
+    assert 0.0 < info["delta_v_direction_error_deg"] < 0.5  # the CoM walks off the thrust line
+
+
+def test_the_error_is_the_angle_of_the_thrust_axis_from_the_delta_v_direction() -> None:
+    env = BurnEnv(action_mode="torque", initial=STILL, randomization=NO_RANDOMIZATION,
+                  burn={"throttle": 1e-9})  # nothing moves within a step
+    axis = np.array(env.spacecraft.config.thrusters[env.model.engine].direction)
+    for turn_axis, angle, expected in ((0, 0.4, 0.4), (1, 2.5, 2.5), (2, 1.0, 0.0)):  # roll is free
+        obs, info = env.reset(seed=5)
+        np.testing.assert_allclose(obs[0:3], axis, atol=1e-7)
+        assert info["attitude_error_deg"] == pytest.approx(0.0, abs=1e-6)
+        turn = rotation_about(turn_axis, angle)
+        sc = env.spacecraft
+        sc.x[L.X_SIGMA_BN:L.X_SIGMA_BN + 3] = mrp_of(turn @ dcm(sc.sigma_BN))
+        obs, _, _, _, info = env.step(np.zeros(3))
+        np.testing.assert_allclose(obs[0:3], turn @ axis, atol=1e-6)
+        assert info["attitude_error_deg"] == pytest.approx(math.degrees(expected), abs=1e-5)
+
+
+def test_an_empty_engine_tank_terminates_the_burn() -> None:
+    env = BurnEnv(action_mode="torque", slosh=False, randomization={**NO_RANDOMIZATION, "fill_fraction": [1e-3, 1e-3]})
+    env.reset(seed=0)
+    for _ in range(50):
+        _, _, terminated, _, info = env.step(np.zeros(3))
+        if terminated:
+            break
+    assert terminated and info["termination"] == "propellant_exhausted"
+    assert info["reward_termination"] == -env.task.reward.termination_penalty
+    assert env.spacecraft.propellant_masses()[0] == 0.0
+
+
+def test_rcs_thrusters_can_hold_the_thrust_axis_through_the_default_burn() -> None:
+    """A wheel + RCS controller keeps the default burn within 1.5 deg: the task is feasible."""
+    env = gym.make("SloshGym/Burn-v0")
+    task = env.unwrapped
+    names = task.model.agent_thruster_names
+    axis = np.array(task.spacecraft.config.thrusters[task.model.engine].direction)
+    max_rate = math.radians(task.task.max_rate_deg_s)
+    obs, _ = env.reset(seed=1)
+    terminated = False
+    errors = []
+    while not terminated:
+        d = obs[0:3].astype(float)
+        e = np.cross(axis, d)
+        theta = math.atan2(np.linalg.norm(e), axis @ d)
+        omega_cmd = 0.2 * theta * e / max(np.linalg.norm(e), 1e-12)
+        torque = 1500.0 * (omega_cmd - obs[3:6] * max_rate)
+        wheels = np.clip(torque, -2.0, 2.0)
+        action = np.concatenate([wheels / 2.0, -np.ones(len(names))])
+        for i, ax in enumerate("xyz"):
+            rest = torque[i] - wheels[i]
+            for k in (1, 2):  # a pair gives ~18 N m about b_i
+                action[3 + names.index(f"rcs_t{ax}_{'p' if rest > 0 else 'm'}{k}")] = 2 * min(abs(rest) / 18, 1) - 1
+        obs, _, terminated, _, info = env.step(action)
+        errors.append(info["attitude_error_deg"])
+    assert info["termination"] == "burn_complete"
+    assert max(errors[100:]) < 1.5 and info["delta_v_direction_error_deg"] < 1.5
+    assert 12.0 < info["delta_v_achieved"] < 14.5

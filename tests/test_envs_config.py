@@ -1,0 +1,143 @@
+"""Task configuration of the environments: loading, merging, validation, randomisation."""
+
+from __future__ import annotations
+
+import copy
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import slosh_gym  # noqa: F401  (registers the environments)
+from slosh_gym.config import CONFIG_DIR, load_spacecraft_config, to_dict
+from slosh_gym.dynamics import layout as L
+from slosh_gym.envs import BurnEnv, PointingEnv
+from slosh_gym.envs.task import load_task_config
+
+NO_RANDOMIZATION = {k: None for k in ("fill_fraction", "slosh_mass_scale", "slosh_length_scale",
+                                      "slosh_damping_scale", "inertia_scale", "com_offset_m", "torque_scale",
+                                      "thrust_scale")}
+
+
+def test_shipped_tasks_load_over_their_base() -> None:
+    pointing = load_task_config(None, "pointing")
+    easy = load_task_config("pointing_easy", "pointing")
+    burn = load_task_config(None, "burn")
+    assert pointing.burn is None and pointing.substeps == 1 and pointing.spacecraft.name == "geo_sat_2000kg"
+    assert easy.initial.max_error_deg == 20.0 and not easy.slosh
+    assert easy.reward == pointing.reward  # inherited from the base
+    assert burn.burn is not None and burn.burn.engine == "main_engine" and burn.action_mode == "both"
+    assert burn.randomization.slosh_length_scale == pointing.randomization.slosh_length_scale
+
+
+def test_overrides_merge_into_sections_and_replace_the_rest() -> None:
+    task = load_task_config(None, "pointing", max_torque=5.0, reward={"bonus": 3.0},
+                            randomization={"inertia_scale": None})
+    base = load_task_config(None, "pointing")
+    assert task.max_torque == 5.0 and task.reward.bonus == 3.0
+    assert task.reward.rate_weight == base.reward.rate_weight
+    assert task.randomization.inertia_scale is None
+    assert task.randomization.fill_fraction == base.randomization.fill_fraction
+
+
+def test_a_dict_task_extends_the_env_default_and_spacecraft_comes_from_anywhere(tmp_path) -> None:
+    env = BurnEnv(task={"burn": {"duration": 2.0}})  # the rest from burn.yaml
+    assert env.task.burn.duration == 2.0 and env.task.burn.engine == "main_engine"
+    cfg = to_dict(load_spacecraft_config("geo_sat_2000kg"))
+    cfg["name"] = "from_dict"
+    assert PointingEnv(spacecraft=cfg).spacecraft.config.name == "from_dict"
+    path = CONFIG_DIR / "spacecraft" / "geo_sat_2000kg.yaml"
+    assert PointingEnv(spacecraft=str(path)).spacecraft.config.name == "geo_sat_2000kg"
+    task_file = tmp_path / "mine.yaml"
+    task_file.write_text("name: mine\nmax_torque: 3.0\n")
+    env = gym.make("SloshGym/Pointing-v0", task=str(task_file)).unwrapped
+    assert env.task.name == "mine" and env.task.max_torque == 3.0 and env.task.initial.max_error_deg == 90.0
+
+
+@pytest.mark.parametrize("overrides,message", [
+    ({"reward": {"rate_weight": -1}}, "task.reward.rate_weight: must be >= 0 (got -1.0)"),
+    ({"max_torque": 0.0}, "task.max_torque: must be > 0"),
+    ({"action_mode": "wheels"}, "task.action_mode: must be one of"),
+    ({"integrator_dt": 0.03}, "task.control_period: must be a whole multiple of integrator_dt"),
+    ({"initial": {"max_rate_deg_s": 6.0}}, "task.initial.max_rate_deg_s: must be < max_rate_deg_s"),
+    ({"initial": {"max_error_deg": 200.0}}, "task.initial.max_error_deg: must lie in [0.0, 180.0]"),
+    ({"initial": {"slosh_angle_deg": 60.0}}, "task.initial.slosh_angle_deg"),
+    ({"randomization": {"fill_fraction": [0.0, 0.5]}}, "task.randomization.fill_fraction[0]: must be > 0"),
+    ({"randomization": {"fill_fraction": [0.5, 1.5]}}, "task.randomization.fill_fraction: must lie within"),
+    ({"randomization": {"torque_scale": [1.2, 0.8]}}, "task.randomization.torque_scale: must have lo <= hi"),
+    ({"randomization": {"thrust_scale": 1.0}}, "task.randomization.thrust_scale: must be null or a range"),
+    ({"randomization": {"slosh_mass_scale": [1.0, 4.0]}}, "task.randomization.slosh_mass_scale: upper bound 4.0"),
+    ({"randomization": {"inertia_scale": [0.3, 3.0]}}, "task.randomization.inertia_scale: [0.3, 3.0] breaks"),
+    ({"observe_slosh": 1}, "task.observe_slosh: must be true or false"),
+    ({"action_mode": "thrusters", "thrusters": "nope*"}, "task.thrusters: must match a thruster"),
+    ({"reward": {"bonus_typo": 1.0}}, "task.reward: unknown field(s) ['bonus_typo']"),
+    ({"max_torq": 1.0}, "task: unknown field(s) ['max_torq']"),
+    ({"burn": {"engine": "main_engine", "duration": 10.0, "throttle": 1.0}}, "task.burn: only SloshGym/Burn-v0"),
+    ({"spacecraft": "no_such_preset"}, "spacecraft: unknown preset 'no_such_preset'"),
+])
+def test_invalid_pointing_values_raise_naming_the_field(overrides: dict, message: str) -> None:
+    with pytest.raises(ValueError) as err:
+        gym.make("SloshGym/Pointing-v0", **overrides)
+    assert message in str(err.value)
+
+
+@pytest.mark.parametrize("overrides,message", [
+    ({"burn": {"duration": 10.1}}, "task.burn.duration: must be a whole multiple of control_period"),
+    ({"burn": {"throttle": 0.0}}, "task.burn.throttle: must lie in (0, 1]"),
+    ({"burn": {"engine": "warp_drive"}}, "task.burn.engine: must name a thruster"),
+    ({"thrusters": "*"}, "task.thrusters: must not match the burn engine 'main_engine'"),
+    ({"task": "pointing"}, "task.burn: SloshGym/Burn-v0 needs a burn section"),
+])
+def test_invalid_burn_values_raise_naming_the_field(overrides: dict, message: str) -> None:
+    with pytest.raises(ValueError) as err:
+        gym.make("SloshGym/Burn-v0", **overrides)
+    assert message in str(err.value)
+
+
+def test_a_cycle_of_base_tasks_is_reported(tmp_path) -> None:
+    a, b = tmp_path / "a.yaml", tmp_path / "b.yaml"
+    a.write_text(f"base: {b}\n")
+    b.write_text(f"base: {a}\n")
+    with pytest.raises(ValueError, match="task.base: cycle"):
+        load_task_config(str(a), "pointing")
+
+
+def test_slosh_off_freezes_the_slosh_masses_into_their_tanks() -> None:
+    rigid = PointingEnv(task="pointing_easy").spacecraft
+    full = PointingEnv().spacecraft
+    assert rigid.n_pendulums == 0 and full.n_pendulums == 4
+    np.testing.assert_allclose(rigid.propellant_masses(), full.propellant_masses())
+    assert rigid.mass_properties()["mass"] == pytest.approx(full.mass_properties()["mass"])
+
+
+def test_randomisation_draws_every_quantity_within_its_range() -> None:
+    env = PointingEnv(randomization={"fill_fraction": [0.4, 0.6], "slosh_mass_scale": [0.9, 1.1],
+                                     "slosh_length_scale": [0.8, 1.2], "slosh_damping_scale": [0.5, 2.0],
+                                     "inertia_scale": [0.9, 1.1], "com_offset_m": [-0.01, 0.01],
+                                     "torque_scale": [0.9, 1.1], "thrust_scale": [0.95, 1.05]})
+    sc, model = env.spacecraft, env.model
+    nominal = copy.deepcopy(model.p0)
+    fills, lengths, torques, coms = [], [], [], []
+    for seed in range(40):
+        env.reset(seed=seed)
+        fills.append(sc.propellant_masses() / [t.capacity for t in sc.config.tanks])
+        lengths.append(sc.p[model.randomizer.i_len] / nominal[model.randomizer.i_len])
+        torques.append(env._ep[:3] / env.task.max_torque)
+        coms.append(sc.p[L.P_HUB_R_BCB:L.P_HUB_R_BCB + 3] - nominal[L.P_HUB_R_BCB:L.P_HUB_R_BCB + 3])
+        diagonal = model.randomizer.i_damp[:, ::4]  # isotropic damping: compare the diagonal
+        damping = sc.p[diagonal] / nominal[diagonal]
+        assert np.all((damping >= 0.5) & (damping <= 2.0))
+        thrust = sc.p[model.randomizer.i_fmax] / nominal[model.randomizer.i_fmax]
+        assert np.all((thrust >= 0.95) & (thrust <= 1.05))
+        assert np.all(sc.tank_masses() > 0.0)
+    for values, lo, hi in ((fills, 0.4, 0.6), (lengths, 0.8, 1.2), (torques, 0.9, 1.1), (coms, -0.01, 0.01)):
+        values = np.array(values)
+        assert values.min() >= lo - 1e-12 and values.max() <= hi + 1e-12
+        assert values.std(axis=0).min() > 0.1 * (hi - lo) / np.sqrt(12.0)  # every component varies
+
+
+def test_without_randomisation_a_reset_keeps_the_nominal_spacecraft() -> None:
+    env = PointingEnv(randomization=NO_RANDOMIZATION)
+    env.reset(seed=1)
+    np.testing.assert_array_equal(env.spacecraft.p, env.model.p0)
+    np.testing.assert_array_equal(env.spacecraft.propellant_masses(), PointingEnv().spacecraft.propellant_masses())

@@ -1,0 +1,70 @@
+"""Rendering of the environments, and that nothing heavy is imported without it."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import slosh_gym  # noqa: F401  (registers the environments)
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_importing_and_stepping_does_not_import_plotting_or_sb3() -> None:
+    code = (
+        "import sys, numpy as np, gymnasium as gym, slosh_gym\n"
+        "for env_id in ('SloshGym/Pointing-v0', 'SloshGym/Burn-v0'):\n"
+        "    env = gym.make(env_id); env.reset(seed=0); env.step(env.action_space.sample())\n"
+        "    envs = gym.make_vec(env_id, num_envs=2); envs.reset(seed=0); envs.step(envs.action_space.sample())\n"
+        "heavy = [m for m in ('matplotlib', 'stable_baselines3', 'torch', 'pygame') if m in sys.modules]\n"
+        "assert not heavy, heavy\n"
+    )
+    result = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
+                            env={**os.environ, "PYTHONPATH": str(ROOT)}, timeout=300)
+    assert result.returncode == 0, result.stderr
+
+
+@pytest.mark.parametrize("env_id", ["SloshGym/Pointing-v0", "SloshGym/Burn-v0"])
+def test_rgb_array_frames_show_the_state(env_id: str) -> None:
+    env = gym.make(env_id, render_mode="rgb_array")
+    env.reset(seed=0)
+    first = env.render()
+    assert first.shape == (480, 480, 3) and first.dtype == np.uint8
+    assert len(np.unique(first.reshape(-1, 3), axis=0)) > 20  # not a blank canvas
+    for _ in range(25):
+        env.step(np.ones(env.action_space.shape))
+    later = env.render()
+    assert later.shape == first.shape and np.mean(np.any(later != first, axis=2)) > 0.005
+    env.close()
+
+
+def test_human_mode_draws_and_returns_none_without_warnings() -> None:
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        env = gym.make("SloshGym/Pointing-v0", render_mode="human")
+        env.reset(seed=0)
+        _, _, _, _, info = env.step(np.zeros(3))  # human mode renders on every step
+        assert env.render() is None and info["attitude_error_deg"] > 0.0
+        env.close()
+        env.close()
+    assert [str(w.message) for w in caught] == []
+
+
+def test_render_without_a_mode_warns_and_returns_none() -> None:
+    env = gym.make("SloshGym/Pointing-v0").unwrapped
+    env.reset(seed=0)
+    with pytest.warns(UserWarning, match="render_mode"):
+        assert env.render() is None
+
+
+@pytest.mark.filterwarnings("ignore:.*render_mode='ascii' that is not in the possible render_modes")
+def test_an_unknown_render_mode_is_rejected() -> None:
+    with pytest.raises(ValueError, match="render_mode: must be one of"):
+        gym.make("SloshGym/Pointing-v0", render_mode="ascii")
