@@ -53,6 +53,7 @@ def build_arrays(cfg: SpacecraftConfig) -> tuple[np.ndarray, np.ndarray, np.ndar
         p[po + L.P_PEND_D:po + L.P_PEND_D + 3] = pc.d
         # D is given in P0 components; the core uses [D_B] = [B P0] [D] [P0 B], fixed in B
         p[po + L.P_PEND_DAMP:po + L.P_PEND_DAMP + 9] = (frame.T @ np.asarray(pc.damping) @ frame).ravel()
+        p[po + L.P_PEND_MASS_REF] = pc.mass
         xo = L.X_HUB_SIZE + j * L.X_PEND_SIZE
         x[xo + L.X_PEND_PHI] = pc.phi
         x[xo + L.X_PEND_THETA] = pc.theta

@@ -121,3 +121,17 @@ def test_thrust_accelerates_the_centre_of_mass_by_f_over_m() -> None:
     direction = np.array(cfg["thrusters"][0]["direction"]) / np.linalg.norm(cfg["thrusters"][0]["direction"])
     # the vanishing propellant takes its own (tiny) momentum with it: mdot v dt <~ 3e-7 N s here
     np.testing.assert_allclose(dp, F * direction * 1e-3, rtol=0, atol=5e-7)
+
+
+def test_damped_slosh_masses_burn_to_empty_without_going_stiff() -> None:
+    """Damping scales with the depleting slosh mass (docs/physics.md): draining a damped tank
+    to empty at a coarse step stays finite (a fixed D would make the mode's rate D/m blow up)."""
+    cfg = burn_case("constant_volume", "fully_coupled")
+    for p in cfg["pendulums"]:
+        p["damping"] = 5.0  # m/D = 0.4 s at the configured 2 kg; ~0 near empty with a fixed D
+    sc = Spacecraft(cfg)
+    for _ in range(40):
+        sc.step(0.05, 20, throttle=[1.0])  # 40 s: burnout at 27.6 s
+    assert sc.propellant_masses()[0] == 0.0
+    assert np.all(np.isfinite(sc.x))
+    assert np.linalg.norm(sc.omega_BN_B) < 5.0

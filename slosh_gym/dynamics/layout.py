@@ -27,11 +27,13 @@ P_HUB_MASS = 0
 P_HUB_R_BCB = 1
 P_HUB_I_BC = 4
 P_HUB_SIZE = 13
-# pendulum: l, d(3) = r_HB_B (hinge = tank centre T), D_B(9) damping matrix in B [N s/m]
+# pendulum: l, d(3) = r_HB_B (hinge = tank centre T), D_B(9) damping matrix in B [N s/m] at the
+# reference (configured) slosh mass, that reference mass [kg]
 P_PEND_L = 0
 P_PEND_D = 1
 P_PEND_DAMP = 4
-P_PEND_SIZE = 13
+P_PEND_MASS_REF = 13
+P_PEND_SIZE = 14
 # tank: r_TB_B(3), k3_B(3) symmetry axis, radius, length, rho, capacity
 P_TANK_R_TB = 0
 P_TANK_K3 = 3

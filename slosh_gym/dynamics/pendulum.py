@@ -17,7 +17,11 @@ law for the mass on l e_phi and l e_th (p3 x l = l e_phi, p2' x l = l e_th), whi
 Eqs. 52-61 with e_phi.e_phi = cos^2(theta), e_th.e_th = 1, e_phi.e_th = 0.
 
 Damping follows NOTES.md (Eq. 32 is dimensionally wrong as printed): the damping force on
-the mass is F_d = -[D_B] l'_j with [D_B] the symmetric PSD damping matrix in B components.
+the mass is F_d = -(m_j / m_j,ref) [D_B] l'_j with [D_B] the symmetric PSD damping matrix in B
+components given for the configured mass m_j,ref. While a slosh mass depletes its damping
+scales with it (the mode keeps its damping ratio); a fixed D would make the mode's rate D/m_j
+unbounded as m_j -> 0 and any fixed-step integrator unstable near burnout. Without depletion
+m_j = m_j,ref and this is exactly NOTES.md's form.
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ from slosh_gym.dynamics.layout import (
     P_PEND_D,
     P_PEND_DAMP,
     P_PEND_L,
+    P_PEND_MASS_REF,
     X_PEND_MASS,
     X_PEND_P0,
     X_PEND_PHI,
@@ -125,9 +130,8 @@ def contributions(p, po, x, xo, omega, mdot, w, wo):
     # acceleration of the mass at zero rDDot_BN, omegaDot: [w~][w~] r_PcB + 2 [w~] l' (Eq. 35, 47;
     # NOTES.md: the centripetal term of Eqs. 55/61 is [w~][w~] l_j, not [w~] l_j)
     acc0 = v.add(v.cross(omega, v.cross(omega, r)), v.scale(2.0, v.cross(omega, lp)))
-    f_damp = v.ZERO3
-    if m > 0.0:
-        f_damp = v.scale(-1.0 / m, v.mv(v.load33(p, po + P_PEND_DAMP), lp))
+    # damping acceleration F_d / m_j (see the module docstring)
+    f_damp = v.scale(-1.0 / p[po + P_PEND_MASS_REF], v.mv(v.load33(p, po + P_PEND_DAMP), lp))
     k_phi = 1.0 / (length * ct * ct)
     a_phi = v.scale(-k_phi, e_phi)  # Eq. 53
     b_phi = v.scale(k_phi, v.cross(e_phi, r))  # Eq. 54
