@@ -1,35 +1,37 @@
-"""Keep numba's on-disk cache consistent with the source of the whole core.
+"""Keep numba's on-disk cache consistent with the source that compiled code inlines.
 
 numba keys a cached function on its own file only, while the kernels inline helpers from
-other files; a change in ``pendulum.py`` would leave ``integrator.py``'s cache stale. On
-import we hash every source file of this package and drop the cache when the hash changed.
+other files; a change in ``pendulum.py`` would leave ``integrator.py``'s cache stale. On import
+we hash every source file the cached code depends on and drop the cache when the hash changed.
+The core guards itself; ``slosh_gym.envs.kernels`` (which inlines the core) guards its folder
+with the core's sources included.
 """
 
 from __future__ import annotations
 
 import hashlib
 import os
+from collections.abc import Iterable
 from pathlib import Path
 
-_HERE = Path(__file__).resolve().parent
-_STAMP = "slosh_gym_core.sha256"
+CORE_DIR = Path(__file__).resolve().parent
 
 
-def source_hash() -> str:
+def source_hash(files: Iterable[Path]) -> str:
     digest = hashlib.sha256()
-    for path in sorted(_HERE.glob("*.py")):
+    for path in sorted(files):
         digest.update(path.name.encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()
 
 
-def drop_stale_cache() -> None:
-    """Delete this package's numba cache files when the core's source changed."""
+def drop_stale_cache(package_dir: Path = CORE_DIR, depends_on: Iterable[Path] = (), stamp_name: str = "core") -> None:
+    """Delete ``package_dir``'s numba cache files when its sources (or ``depends_on``) changed."""
     if os.environ.get("NUMBA_CACHE_DIR"):
         return  # a user-managed cache location: leave it alone
-    cache = _HERE / "__pycache__"
-    stamp = cache / _STAMP
-    current = source_hash()
+    cache = package_dir / "__pycache__"
+    stamp = cache / f"slosh_gym_{stamp_name}.sha256"
+    current = source_hash([*package_dir.glob("*.py"), *depends_on])
     try:
         if stamp.read_text() == current:
             return

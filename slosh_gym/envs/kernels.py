@@ -23,13 +23,16 @@ from __future__ import annotations
 
 import math
 import os
+from pathlib import Path
 
 import numba as nb
 import numpy as np
 
 from slosh_gym.dynamics import pendulum, thruster
 from slosh_gym.dynamics import vec3 as v
+from slosh_gym.dynamics._cache_guard import CORE_DIR, drop_stale_cache
 from slosh_gym.dynamics.equations import energy_momentum, propellant_flows, work_size
+from slosh_gym.dynamics.integrator import all_finite
 from slosh_gym.dynamics.jit import inline, jit, pjit
 from slosh_gym.dynamics.layout import (
     P_PEND_D,
@@ -47,9 +50,9 @@ from slosh_gym.dynamics.layout import (
     thr_tank,
     x_pend,
 )
-from slosh_gym.envs._cache_guard import drop_stale_cache
 
-drop_stale_cache()
+# the kernels inline the core: their cache is dropped when the envs' or the core's source changes
+drop_stale_cache(Path(__file__).resolve().parent, CORE_DIR.glob("*.py"), "envs")
 if "NUMBA_THREADING_LAYER" not in os.environ:
     nb.config.THREADING_LAYER = "workqueue"
 
@@ -189,14 +192,6 @@ def com_velocity(p, ip, x):
     em = np.empty(12)
     energy_momentum(p, ip, x, em)
     return em[8] / em[11], em[9] / em[11], em[10] / em[11]
-
-
-@jit
-def all_finite(a):
-    for k in range(a.shape[0]):
-        if not math.isfinite(a[k]):
-            return False
-    return True
 
 
 @jit
