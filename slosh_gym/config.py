@@ -97,61 +97,61 @@ class SpacecraftConfig:
 # validation helpers
 
 
-def _fail(path: str, constraint: str, value: Any) -> ValueError:
+def field_error(path: str, constraint: str, value: Any) -> ValueError:
     return ValueError(f"{path}: {constraint} (got {value!r})")
 
 
-def _number(path: str, value: Any) -> float:
+def check_number(path: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise _fail(path, "must be a number", value)
+        raise field_error(path, "must be a number", value)
     value = float(value)
     if not math.isfinite(value):
-        raise _fail(path, "must be finite", value)
+        raise field_error(path, "must be finite", value)
     return value
 
 
-def _positive(path: str, value: Any) -> float:
-    value = _number(path, value)
+def check_positive(path: str, value: Any) -> float:
+    value = check_number(path, value)
     if value <= 0.0:
-        raise _fail(path, "must be > 0", value)
+        raise field_error(path, "must be > 0", value)
     return value
 
 
-def _non_negative(path: str, value: Any) -> float:
-    value = _number(path, value)
+def check_non_negative(path: str, value: Any) -> float:
+    value = check_number(path, value)
     if value < 0.0:
-        raise _fail(path, "must be >= 0", value)
+        raise field_error(path, "must be >= 0", value)
     return value
 
 
 def _vec3(path: str, value: Any) -> tuple[float, float, float]:
     if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 3:
-        raise _fail(path, "must be a list of 3 numbers", value)
-    return tuple(_number(f"{path}[{k}]", c) for k, c in enumerate(value))  # type: ignore[return-value]
+        raise field_error(path, "must be a list of 3 numbers", value)
+    return tuple(check_number(f"{path}[{k}]", c) for k, c in enumerate(value))  # type: ignore[return-value]
 
 
 def _unit(path: str, value: Any) -> tuple[float, float, float]:
     vec = np.array(_vec3(path, value))
     n = float(np.linalg.norm(vec))
     if n < 1e-12:
-        raise _fail(path, "must be a non-zero direction", value)
+        raise field_error(path, "must be a non-zero direction", value)
     return tuple(float(c) for c in vec / n)  # type: ignore[return-value]
 
 
 def _matrix33(path: str, value: Any) -> np.ndarray:
     """3x3 from a 3x3 nested list, a 3-list (diagonal) or a scalar (isotropic)."""
     if isinstance(value, (int, float)) and not isinstance(value, bool):
-        return _number(path, value) * np.eye(3)
+        return check_number(path, value) * np.eye(3)
     if hasattr(value, "__len__") and len(value) == 3 and all(not hasattr(r, "__len__") for r in value):
         return np.diag(_vec3(path, value))
     if not hasattr(value, "__len__") or len(value) != 3:
-        raise _fail(path, "must be a 3x3 matrix, a list of 3 diagonal entries or a scalar", value)
+        raise field_error(path, "must be a 3x3 matrix, a list of 3 diagonal entries or a scalar", value)
     return np.array([_vec3(f"{path}[{i}]", row) for i, row in enumerate(value)])
 
 
 def _symmetric(path: str, mat: np.ndarray) -> None:
     if not np.allclose(mat, mat.T, rtol=1e-12, atol=1e-12 * max(1.0, float(np.abs(mat).max()))):
-        raise _fail(path, "must be symmetric", mat.tolist())
+        raise field_error(path, "must be symmetric", mat.tolist())
 
 
 def _inertia(path: str, value: Any) -> tuple[tuple[float, ...], ...]:
@@ -159,9 +159,9 @@ def _inertia(path: str, value: Any) -> tuple[tuple[float, ...], ...]:
     _symmetric(path, mat)
     eig = np.linalg.eigvalsh(mat)
     if eig.min() <= 0.0:
-        raise _fail(path, "must be positive definite", mat.tolist())
+        raise field_error(path, "must be positive definite", mat.tolist())
     if eig[0] + eig[1] < eig[2] * (1.0 - 1e-12):
-        raise _fail(path, "principal moments must satisfy the triangle inequality", eig.tolist())
+        raise field_error(path, "principal moments must satisfy the triangle inequality", eig.tolist())
     return tuple(tuple(float(c) for c in row) for row in mat)
 
 
@@ -169,28 +169,28 @@ def _damping(path: str, value: Any) -> tuple[tuple[float, ...], ...]:
     mat = _matrix33(path, value)
     _symmetric(path, mat)
     if np.linalg.eigvalsh(mat).min() < -1e-12 * max(1.0, float(np.abs(mat).max())):
-        raise _fail(path, "must be positive semi-definite", mat.tolist())
+        raise field_error(path, "must be positive semi-definite", mat.tolist())
     return tuple(tuple(float(c) for c in row) for row in mat)
 
 
 def _frame(path: str, rows: Any) -> tuple[tuple[float, ...], ...]:
     mat = np.array([_vec3(f"{path}[{i}]", r) for i, r in enumerate(rows)])
     if not np.allclose(mat @ mat.T, np.eye(3), atol=1e-9):
-        raise _fail(path, "pHat_01..03 must be orthonormal", mat.tolist())
+        raise field_error(path, "pHat_01..03 must be orthonormal", mat.tolist())
     if np.linalg.det(mat) < 0.0:
-        raise _fail(path, "pHat_01..03 must be right-handed (pHat_01 x pHat_02 = pHat_03)", mat.tolist())
+        raise field_error(path, "pHat_01..03 must be right-handed (pHat_01 x pHat_02 = pHat_03)", mat.tolist())
     return tuple(tuple(float(c) for c in row) for row in mat)
 
 
 def _name(path: str, value: Any) -> str:
     if not isinstance(value, str) or not value:
-        raise _fail(path, "must be a non-empty string", value)
+        raise field_error(path, "must be a non-empty string", value)
     return value
 
 
-def _keys(path: str, data: Any, allowed: set[str], required: set[str]) -> Mapping[str, Any]:
+def check_keys(path: str, data: Any, allowed: set[str], required: set[str]) -> Mapping[str, Any]:
     if not isinstance(data, Mapping):
-        raise _fail(path or "config", "must be a mapping", data)
+        raise field_error(path or "config", "must be a mapping", data)
     unknown = sorted(set(data) - allowed)
     if unknown:
         raise ValueError(f"{path or 'config'}: unknown field(s) {unknown}; allowed: {sorted(allowed)}")
@@ -205,41 +205,41 @@ def _keys(path: str, data: Any, allowed: set[str], required: set[str]) -> Mappin
 
 
 def _parse_hub(d: Any) -> HubConfig:
-    d = _keys("hub", d, {"mass", "r_BcB_B", "I_hub_Bc"}, {"mass", "I_hub_Bc"})
+    d = check_keys("hub", d, {"mass", "r_BcB_B", "I_hub_Bc"}, {"mass", "I_hub_Bc"})
     return HubConfig(
-        mass=_positive("hub.mass", d["mass"]),
+        mass=check_positive("hub.mass", d["mass"]),
         r_BcB_B=_vec3("hub.r_BcB_B", d.get("r_BcB_B", [0.0, 0.0, 0.0])),
         I_hub_Bc=_inertia("hub.I_hub_Bc", d["I_hub_Bc"]),
     )
 
 
 def _parse_initial(d: Any) -> InitialState:
-    d = _keys("initial_state", d or {}, {"r_BN_N", "v_BN_N", "sigma_BN", "omega_BN_B"}, set())
+    d = check_keys("initial_state", d or {}, {"r_BN_N", "v_BN_N", "sigma_BN", "omega_BN_B"}, set())
     out = {k: _vec3(f"initial_state.{k}", d[k]) for k in d}
     return InitialState(**out)
 
 
 def _parse_tank(k: int, d: Any) -> TankConfig:
     p = f"tanks[{k}]"
-    d = _keys(p, d, {"name", "model", "r_TB_B", "axis", "radius", "length", "capacity", "propellant_mass"},
+    d = check_keys(p, d, {"name", "model", "r_TB_B", "axis", "radius", "length", "capacity", "propellant_mass"},
               {"name", "model", "radius", "capacity", "propellant_mass"})
     model = d["model"]
     if model not in TANK_MODEL_NAMES:
-        raise _fail(f"{p}.model", f"must be one of {list(TANK_MODEL_NAMES)}", model)
+        raise field_error(f"{p}.model", f"must be one of {list(TANK_MODEL_NAMES)}", model)
     cylinder = model in ("uniform_burn", "centrifugal_burn")
     if cylinder and "length" not in d:
         raise ValueError(f"{p}.length: required for the {model} model")
-    capacity = _positive(f"{p}.capacity", d["capacity"])
-    mass = _non_negative(f"{p}.propellant_mass", d["propellant_mass"])
+    capacity = check_positive(f"{p}.capacity", d["capacity"])
+    mass = check_non_negative(f"{p}.propellant_mass", d["propellant_mass"])
     if mass > capacity:
-        raise _fail(f"{p}.propellant_mass", f"must be <= capacity ({capacity})", mass)
+        raise field_error(f"{p}.propellant_mass", f"must be <= capacity ({capacity})", mass)
     return TankConfig(
         name=_name(f"{p}.name", d["name"]),
         model=model,
         r_TB_B=_vec3(f"{p}.r_TB_B", d.get("r_TB_B", [0.0, 0.0, 0.0])),
         axis=_unit(f"{p}.axis", d.get("axis", [0.0, 0.0, 1.0])),
-        radius=_positive(f"{p}.radius", d["radius"]),
-        length=_positive(f"{p}.length", d["length"]) if cylinder else 0.0,
+        radius=check_positive(f"{p}.radius", d["radius"]),
+        length=check_positive(f"{p}.length", d["length"]) if cylinder else 0.0,
         capacity=capacity,
         propellant_mass=mass,
     )
@@ -249,40 +249,40 @@ def _parse_pendulum(k: int, d: Any) -> PendulumConfig:
     p = f"pendulums[{k}]"
     allowed = {"name", "tank", "length", "mass", "d", "pHat_01", "pHat_02", "pHat_03", "damping",
                "phi", "theta", "phi_dot", "theta_dot"}
-    d = _keys(p, d, allowed, {"name", "length", "mass", "d"})
+    d = check_keys(p, d, allowed, {"name", "length", "mass", "d"})
     eye = np.eye(3)
     frame = _frame(f"{p}.pHat_0", [d.get(f"pHat_0{i + 1}", eye[i]) for i in range(3)])
-    theta = _number(f"{p}.theta", d.get("theta", 0.0))
+    theta = check_number(f"{p}.theta", d.get("theta", 0.0))
     if abs(math.cos(theta)) < 1e-6:
-        raise _fail(f"{p}.theta", "must not be +-90 deg (rotate pHat_0 instead)", theta)
+        raise field_error(f"{p}.theta", "must not be +-90 deg (rotate pHat_0 instead)", theta)
     tank = d.get("tank")
     return PendulumConfig(
         name=_name(f"{p}.name", d["name"]),
         tank=None if tank is None else _name(f"{p}.tank", tank),
-        length=_positive(f"{p}.length", d["length"]),
-        mass=_positive(f"{p}.mass", d["mass"]),
+        length=check_positive(f"{p}.length", d["length"]),
+        mass=check_positive(f"{p}.mass", d["mass"]),
         d=_vec3(f"{p}.d", d["d"]),
         pHat_0=frame,
         damping=_damping(f"{p}.damping", d.get("damping", 0.0)),
-        phi=_number(f"{p}.phi", d.get("phi", 0.0)),
+        phi=check_number(f"{p}.phi", d.get("phi", 0.0)),
         theta=theta,
-        phi_dot=_number(f"{p}.phi_dot", d.get("phi_dot", 0.0)),
-        theta_dot=_number(f"{p}.theta_dot", d.get("theta_dot", 0.0)),
+        phi_dot=check_number(f"{p}.phi_dot", d.get("phi_dot", 0.0)),
+        theta_dot=check_number(f"{p}.theta_dot", d.get("theta_dot", 0.0)),
     )
 
 
 def _parse_thruster(k: int, d: Any) -> ThrusterConfig:
     p = f"thrusters[{k}]"
-    d = _keys(p, d, {"name", "tank", "r_ThB_B", "direction", "max_thrust", "isp", "nozzle_area"},
+    d = check_keys(p, d, {"name", "tank", "r_ThB_B", "direction", "max_thrust", "isp", "nozzle_area"},
               {"name", "tank", "r_ThB_B", "direction", "max_thrust", "isp"})
     return ThrusterConfig(
         name=_name(f"{p}.name", d["name"]),
         tank=_name(f"{p}.tank", d["tank"]),
         r_ThB_B=_vec3(f"{p}.r_ThB_B", d["r_ThB_B"]),
         direction=_unit(f"{p}.direction", d["direction"]),
-        max_thrust=_positive(f"{p}.max_thrust", d["max_thrust"]),
-        isp=_positive(f"{p}.isp", d["isp"]),
-        nozzle_area=_non_negative(f"{p}.nozzle_area", d.get("nozzle_area", 0.0)),
+        max_thrust=check_positive(f"{p}.max_thrust", d["max_thrust"]),
+        isp=check_positive(f"{p}.isp", d["isp"]),
+        nozzle_area=check_non_negative(f"{p}.nozzle_area", d.get("nozzle_area", 0.0)),
     )
 
 
@@ -295,17 +295,17 @@ def _check_references(cfg: SpacecraftConfig) -> None:
     tanks = {t.name for t in cfg.tanks}
     for k, pend in enumerate(cfg.pendulums):
         if pend.tank is not None and pend.tank not in tanks:
-            raise _fail(f"pendulums[{k}].tank", f"must name a tank in 'tanks' {sorted(tanks)}", pend.tank)
+            raise field_error(f"pendulums[{k}].tank", f"must name a tank in 'tanks' {sorted(tanks)}", pend.tank)
     for k, thr in enumerate(cfg.thrusters):
         if thr.tank not in tanks:
-            raise _fail(f"thrusters[{k}].tank", f"must name a tank in 'tanks' {sorted(tanks)}", thr.tank)
+            raise field_error(f"thrusters[{k}].tank", f"must name a tank in 'tanks' {sorted(tanks)}", thr.tank)
     if cfg.depletion not in DEPLETION_MODES:
-        raise _fail("depletion", f"must be one of {list(DEPLETION_MODES)}", cfg.depletion)
+        raise field_error("depletion", f"must be one of {list(DEPLETION_MODES)}", cfg.depletion)
 
 
 def parse(data: Mapping[str, Any]) -> SpacecraftConfig:
     """Validate a spacecraft dict (the YAML schema) into a ``SpacecraftConfig``."""
-    d = _keys("", data, {"name", "description", "hub", "initial_state", "tanks", "pendulums",
+    d = check_keys("", data, {"name", "description", "hub", "initial_state", "tanks", "pendulums",
                          "thrusters", "depletion"}, {"hub"})
     cfg = SpacecraftConfig(
         name=str(d.get("name", "spacecraft")),

@@ -25,11 +25,11 @@ import yaml
 from slosh_gym.config import (
     CONFIG_DIR,
     SpacecraftConfig,
-    _fail,
-    _keys,
-    _non_negative,
-    _number,
-    _positive,
+    check_keys,
+    check_non_negative,
+    check_number,
+    check_positive,
+    field_error,
     load_spacecraft_config,
 )
 
@@ -124,7 +124,7 @@ def _read(name_or_path: str | Path) -> dict[str, Any]:
     with open(path) as fh:
         data = yaml.safe_load(fh) or {}
     if not isinstance(data, Mapping):
-        raise _fail("task", f"{path} must hold a mapping", type(data).__name__)
+        raise field_error("task", f"{path} must hold a mapping", type(data).__name__)
     return dict(data)
 
 
@@ -146,7 +146,7 @@ def resolve(source: str | Path | Mapping[str, Any], default: str, seen: tuple[st
     if base is None:
         return data
     if not isinstance(base, str):
-        raise _fail("task.base", "must be a task name, a YAML path or null", base)
+        raise field_error("task.base", "must be a task name, a YAML path or null", base)
     if base in seen:
         raise ValueError(f"task.base: cycle of base tasks {[*seen, base]}")
     return merge(resolve(base, default, (*seen, base)), data)
@@ -171,14 +171,14 @@ def load_task_config(
 
 def _bool(path: str, value: Any) -> bool:
     if not isinstance(value, bool):
-        raise _fail(path, "must be true or false", value)
+        raise field_error(path, "must be true or false", value)
     return value
 
 
 def _between(path: str, value: Any, lo: float, hi: float) -> float:
-    value = _number(path, value)
+    value = check_number(path, value)
     if not lo <= value <= hi:
-        raise _fail(path, f"must lie in [{lo}, {hi}]", value)
+        raise field_error(path, f"must lie in [{lo}, {hi}]", value)
     return value
 
 
@@ -186,39 +186,39 @@ def _range(path: str, value: Any, lo: float = -math.inf, hi: float = math.inf, p
     if value is None:
         return None
     if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 2:
-        raise _fail(path, "must be null or a range [lo, hi]", value)
-    a, b = (_number(f"{path}[{k}]", v) for k, v in enumerate(value))
+        raise field_error(path, "must be null or a range [lo, hi]", value)
+    a, b = (check_number(f"{path}[{k}]", v) for k, v in enumerate(value))
     if a > b:
-        raise _fail(path, "must have lo <= hi", list(value))
+        raise field_error(path, "must have lo <= hi", list(value))
     if positive and a <= 0.0:
-        raise _fail(f"{path}[0]", "must be > 0", a)
+        raise field_error(f"{path}[0]", "must be > 0", a)
     if a < lo or b > hi:
-        raise _fail(path, f"must lie within [{lo}, {hi}]", list(value))
+        raise field_error(path, f"must lie within [{lo}, {hi}]", list(value))
     return a, b
 
 
 def _section(path: str, data: Any, cls: type) -> Mapping[str, Any]:
     names = set(cls.__dataclass_fields__)
-    return _keys(path, data, names, names)
+    return check_keys(path, data, names, names)
 
 
 def _parse_initial(d: Any, max_rate: float) -> InitialConfig:
     d = _section("task.initial", d, InitialConfig)
-    rate = _non_negative("task.initial.max_rate_deg_s", d["max_rate_deg_s"])
+    rate = check_non_negative("task.initial.max_rate_deg_s", d["max_rate_deg_s"])
     if rate >= max_rate:
-        raise _fail("task.initial.max_rate_deg_s", f"must be < max_rate_deg_s ({max_rate})", rate)
+        raise field_error("task.initial.max_rate_deg_s", f"must be < max_rate_deg_s ({max_rate})", rate)
     return InitialConfig(
         max_error_deg=_between("task.initial.max_error_deg", d["max_error_deg"], 0.0, 180.0),
         max_rate_deg_s=rate,
         slosh_angle_deg=_between("task.initial.slosh_angle_deg", d["slosh_angle_deg"], 0.0, 45.0),
-        slosh_rate_deg_s=_non_negative("task.initial.slosh_rate_deg_s", d["slosh_rate_deg_s"]),
+        slosh_rate_deg_s=check_non_negative("task.initial.slosh_rate_deg_s", d["slosh_rate_deg_s"]),
     )
 
 
 def _parse_reward(d: Any) -> RewardConfig:
     d = _section("task.reward", d, RewardConfig)
-    out = {k: _non_negative(f"task.reward.{k}", d[k]) for k in d}
-    out["tolerance_deg"] = _positive("task.reward.tolerance_deg", d["tolerance_deg"])
+    out = {k: check_non_negative(f"task.reward.{k}", d[k]) for k in d}
+    out["tolerance_deg"] = check_positive("task.reward.tolerance_deg", d["tolerance_deg"])
     return RewardConfig(**out)
 
 
@@ -240,45 +240,45 @@ def _parse_randomization(d: Any) -> RandomizationConfig:
 def _multiple(path: str, value: float, unit: float, unit_name: str) -> None:
     n = value / unit
     if abs(n - round(n)) > 1e-9 * max(1.0, n) or round(n) < 1:
-        raise _fail(path, f"must be a whole multiple of {unit_name} ({unit})", value)
+        raise field_error(path, f"must be a whole multiple of {unit_name} ({unit})", value)
 
 
 def _parse_burn(d: Any, control_period: float) -> BurnConfig | None:
     if d is None:
         return None
     d = _section("task.burn", d, BurnConfig)
-    duration = _positive("task.burn.duration", d["duration"])
+    duration = check_positive("task.burn.duration", d["duration"])
     _multiple("task.burn.duration", duration, control_period, "control_period")
-    throttle = _number("task.burn.throttle", d["throttle"])
+    throttle = check_number("task.burn.throttle", d["throttle"])
     if not 0.0 < throttle <= 1.0:
-        raise _fail("task.burn.throttle", "must lie in (0, 1]", throttle)
+        raise field_error("task.burn.throttle", "must lie in (0, 1]", throttle)
     return BurnConfig(engine=str(d["engine"]), duration=duration, throttle=throttle)
 
 
 def parse(data: Mapping[str, Any]) -> TaskConfig:
     """Validate a complete task dict into a ``TaskConfig``."""
     fields = set(TaskConfig.__dataclass_fields__)
-    d = _keys("task", data, fields, fields - {"burn"})
+    d = check_keys("task", data, fields, fields - {"burn"})
     mode = d["action_mode"]
     if mode not in ACTION_MODES:
-        raise _fail("task.action_mode", f"must be one of {list(ACTION_MODES)}", mode)
+        raise field_error("task.action_mode", f"must be one of {list(ACTION_MODES)}", mode)
     if not isinstance(d["thrusters"], str):
-        raise _fail("task.thrusters", "must be a glob pattern of thruster names", d["thrusters"])
-    period = _positive("task.control_period", d["control_period"])
-    dt = _positive("task.integrator_dt", d["integrator_dt"])
+        raise field_error("task.thrusters", "must be a glob pattern of thruster names", d["thrusters"])
+    period = check_positive("task.control_period", d["control_period"])
+    dt = check_positive("task.integrator_dt", d["integrator_dt"])
     _multiple("task.control_period", period, dt, "integrator_dt")
-    max_rate = _positive("task.max_rate_deg_s", d["max_rate_deg_s"])
+    max_rate = check_positive("task.max_rate_deg_s", d["max_rate_deg_s"])
     return TaskConfig(
         name=str(d["name"]),
         spacecraft=load_spacecraft_config(d["spacecraft"]),
         action_mode=mode,
-        max_torque=_positive("task.max_torque", d["max_torque"]),
+        max_torque=check_positive("task.max_torque", d["max_torque"]),
         thrusters=d["thrusters"],
         control_period=period,
         integrator_dt=dt,
         max_rate_deg_s=max_rate,
         observe_slosh=_bool("task.observe_slosh", d["observe_slosh"]),
-        slosh_rate_scale_deg_s=_positive("task.slosh_rate_scale_deg_s", d["slosh_rate_scale_deg_s"]),
+        slosh_rate_scale_deg_s=check_positive("task.slosh_rate_scale_deg_s", d["slosh_rate_scale_deg_s"]),
         slosh=_bool("task.slosh", d["slosh"]),
         initial=_parse_initial(d["initial"], max_rate),
         reward=_parse_reward(d["reward"]),
