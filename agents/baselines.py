@@ -1,0 +1,206 @@
+"""Classical baselines: MRP feedback (PD with gyroscopic compensation, torque-limited) and an
+RCS thruster-allocation layer, running through the same env interface as a PPO policy.
+
+Control law (Schaub & Junkins, MRP feedback)::
+
+    L = -K sigma_BR - P omega_BR + omega_BN x (I omega_BN)
+
+scaled down as a vector (direction kept) so that no component exceeds the torque limit.
+
+What the baseline reads:
+
+- from the observation only: sigma_BR (obs[0:3]; for Burn-v0 the delta-V direction in B,
+  turned into the MRP of the shortest rotation from the thrust axis to it) and omega_BN_B
+  (obs[3:6] * max_rate_deg_s);
+- from the env's configuration (not its state): the nominal spacecraft inertia about the
+  CoM at the nominal fill (``env.model.spacecraft_config``), the nominal max torque, the
+  thruster geometry and max thrust and the action layout;
+- in ``thrusters``/``both`` action modes, the thruster-allocation layer reads the *true*
+  current centre of mass of each sub-env (``env.X``/``env.P`` of the native vector env,
+  ``env.unwrapped.spacecraft`` of a single env) to build the RCS torque matrix about it.
+  The randomised inertia, torque and thrust scales are not read.
+
+Allocation: for a torque command L, throttles u in [0, 1]^n minimise |B u - L| with
+B[:, k] = (r_k - r_C) x (F_max,k d_k) (non-negative least squares, Lawson-Hanson); if a
+throttle would exceed 1 the whole command is scaled down. Throttles are never negative.
+The action for thruster k is 2 u_k - 1.
+
+Gains live in ``configs/baselines/*.yaml``; ``mrp_pd.yaml`` holds the defaults tuned for
+``geo_sat_2000kg`` (90 deg slews settle within the 120 s episode).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from agents.policies import Policy
+
+REPO = Path(__file__).resolve().parents[1]
+BASELINE_DIR = REPO / "configs" / "baselines"
+
+DEFAULT_GAINS = {"K": 120.0, "P": 350.0, "max_torque": None, "gyroscopic": True, "thrusters": False,
+                 "thruster_max_torque": None}
+
+
+def load_gains(gains: str | Path | dict[str, Any] | None = None) -> dict[str, Any]:
+    """Gains from a YAML name/path or dict, over DEFAULT_GAINS (None: configs/baselines/mrp_pd.yaml)."""
+    if gains is None:
+        gains = BASELINE_DIR / "mrp_pd.yaml"
+    if not isinstance(gains, dict):
+        path = Path(gains)
+        if not path.exists() and not path.suffix:
+            path = BASELINE_DIR / f"{gains}.yaml"
+        with open(path) as f:
+            gains = yaml.safe_load(f) or {}
+    unknown = set(gains) - set(DEFAULT_GAINS) - {"name", "description"}
+    if unknown:
+        raise ValueError(f"baseline gains: unknown keys {sorted(unknown)} (known: {sorted(DEFAULT_GAINS)})")
+    return {**DEFAULT_GAINS, **{k: v for k, v in gains.items() if k in DEFAULT_GAINS}}
+
+
+def nnls(A: np.ndarray, b: np.ndarray, max_iter: int = 100) -> np.ndarray:
+    """argmin_{x >= 0} |A x - b| (Lawson-Hanson active set; small problems)."""
+    m, n = A.shape
+    x = np.zeros(n)
+    passive = np.zeros(n, dtype=bool)
+    w = A.T @ (b - A @ x)
+    tol = 1e-10 * max(1.0, np.abs(A).max()) * max(1.0, np.abs(b).max())
+    for _ in range(max_iter):
+        if passive.all() or w[~passive].max(initial=-np.inf) <= tol:
+            break
+        j = np.flatnonzero(~passive)[np.argmax(w[~passive])]
+        passive[j] = True
+        while True:
+            z = np.zeros(n)
+            z[passive] = np.linalg.lstsq(A[:, passive], b, rcond=None)[0]
+            if (z[passive] > 0).all():
+                x = z
+                break
+            neg = passive & (z <= 0)
+            alpha = np.min(x[neg] / (x[neg] - z[neg]))
+            x = x + alpha * (z - x)
+            passive &= x > 1e-12
+            x[~passive] = 0.0
+        w = A.T @ (b - A @ x)
+    return np.maximum(x, 0.0)
+
+
+def rcs_torque_matrix(thrusters: list[Any], r_C: np.ndarray) -> np.ndarray:
+    """(3, n): torque about the point r_C (B components) of each thruster at full throttle."""
+    cols = [np.cross(np.asarray(t.r_ThB_B) - r_C, t.max_thrust * np.asarray(t.direction)) for t in thrusters]
+    return np.array(cols, dtype=float).reshape(-1, 3).T
+
+
+def allocate(B: np.ndarray, torque: np.ndarray) -> np.ndarray:
+    """Throttles in [0, 1] for a torque command (NNLS, then scaled down if one exceeds 1)."""
+    u = nnls(B, np.asarray(torque, dtype=float))
+    peak = u.max(initial=0.0)
+    return u / peak if peak > 1.0 else u
+
+
+class MRPFeedback(Policy):
+    """MRP PD with gyroscopic compensation; torque actuation or RCS allocation (see module doc)."""
+
+    def __init__(self, gains: dict[str, Any] | None = None, name: str | None = None) -> None:
+        self.gains = load_gains(gains if gains is not None else None)
+        self.name = name or ("mrp_pd_thrusters" if self.gains["thrusters"] else "mrp_pd")
+        self._env_key: Any = None
+
+    # ---- configuration of the env ---------------------------------------------------------
+    def reset(self, env: Any) -> None:
+        from slosh_gym.spacecraft import Spacecraft
+
+        base = getattr(env, "unwrapped", env)
+        task, model = base.task, base.model
+        self._base = base
+        self.mode = task.action_mode
+        self.max_rate = math.radians(task.max_rate_deg_s)
+        self.nominal_max_torque = float(task.max_torque)
+        self.inertia = Spacecraft(model.spacecraft_config).mass_properties()["I_sc_C"]
+        self.n_torque = 0 if self.mode == "thrusters" else 3
+        sc = model.spacecraft_config
+        self.agent_thrusters = [sc.thrusters[k] for k in model.agent_thr]
+        self.burn_axis = None
+        if task.burn is not None:
+            eng = next(t for t in sc.thrusters if t.name == task.burn.engine)
+            self.burn_axis = np.asarray(eng.direction, dtype=float)
+        self.use_thrusters = self.mode == "thrusters" or (self.mode == "both" and self.gains["thrusters"])
+        self._env_key = id(base)
+
+    def _com(self, i: int | None) -> np.ndarray:
+        """True current CoM of sub-env i (or of the single env) in B components [m]."""
+        from slosh_gym.dynamics.equations import mass_properties
+
+        b = self._base
+        out = np.zeros(13)
+        if i is None:
+            sc = b.spacecraft
+            mass_properties(sc.p, sc.ip, sc.x, out)
+        else:
+            mass_properties(b.P[i], b.model.ip, b.X[i], out)
+        return out[1:4].copy()
+
+    # ---- control law ----------------------------------------------------------------------
+    def error_mrp(self, obs: np.ndarray) -> np.ndarray:
+        """(n, 3) sigma_BR from the observation (for Burn: from the thrust axis to the delta-V direction)."""
+        if self.burn_axis is None:
+            return obs[:, 0:3].astype(float)
+        d = obs[:, 0:3].astype(float)
+        d /= np.linalg.norm(d, axis=1, keepdims=True)
+        a = self.burn_axis
+        axis = np.cross(d, a)  # B must turn by -angle about this axis to bring the thrust axis a onto d
+        s = np.linalg.norm(axis, axis=1, keepdims=True)
+        angle = np.arctan2(s[:, 0], d @ a)
+        unit = np.where(s > 1e-12, axis / np.maximum(s, 1e-12), 0.0)
+        return unit * np.tan(angle / 4.0)[:, None]
+
+    def torque(self, obs: np.ndarray, limit: float) -> np.ndarray:
+        """(n, 3) torque command [N m] from a batch of observations."""
+        g = self.gains
+        sigma = self.error_mrp(obs)
+        omega = obs[:, 3:6].astype(float) * self.max_rate
+        L = -g["K"] * sigma - g["P"] * omega
+        if g["gyroscopic"]:
+            L += np.cross(omega, omega @ self.inertia.T)
+        peak = np.abs(L).max(axis=1, keepdims=True)
+        return L * np.minimum(1.0, limit / np.maximum(peak, 1e-12))
+
+    def act(self, obs: np.ndarray, env: Any) -> np.ndarray:
+        base = getattr(env, "unwrapped", env)
+        if self._env_key != id(base):
+            self.reset(env)
+        single = obs.ndim == 1
+        o = np.atleast_2d(np.asarray(obs))
+        n = o.shape[0]
+        g = self.gains
+        n_act = self.n_torque + len(self.agent_thrusters)
+        action = np.zeros((n, n_act), dtype=np.float32)
+        if self.n_torque:
+            action[:, self.n_torque:] = -1.0  # thrusters off
+        if self.use_thrusters:
+            limit = g["thruster_max_torque"] or g["max_torque"] or self.nominal_max_torque
+            L = self.torque(o, limit)
+            for i in range(n):
+                B = rcs_torque_matrix(self.agent_thrusters, self._com(None if single else i))
+                action[i, self.n_torque:] = 2.0 * allocate(B, L[i]) - 1.0
+        else:
+            limit = g["max_torque"] or self.nominal_max_torque
+            L = self.torque(o, limit)
+            action[:, :3] = np.clip(L / self.nominal_max_torque, -1.0, 1.0)
+        return action[0] if single else action
+
+
+def make_baseline(name: str = "mrp_pd", gains: str | Path | dict[str, Any] | None = None) -> MRPFeedback:
+    """``mrp_pd`` (torque) or ``mrp_pd_thrusters`` (RCS allocation); gains from a YAML (default:
+    configs/baselines/<name>.yaml)."""
+    if name not in ("mrp_pd", "mrp_pd_thrusters"):
+        raise ValueError(f"baseline: must be mrp_pd or mrp_pd_thrusters (got {name!r})")
+    g = load_gains(gains if gains is not None else BASELINE_DIR / f"{name}.yaml")
+    if name == "mrp_pd_thrusters":
+        g["thrusters"] = True
+    return MRPFeedback(g, name=name)

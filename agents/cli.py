@@ -1,0 +1,204 @@
+"""The ``slosh-gym`` command: one entry point, one sub-command per job.
+
+It lives at the top of the dependency chain (dynamics <- envs <- agents), so it can offer the
+physics tools (``simulate``, ``validate``) and the controller tools (``train``, ``evaluate``,
+``rollout``, ``demo``). Every sub-command parses its own arguments and imports its machinery
+lazily, so ``slosh-gym --help`` is instant; ``python -m agents.cli COMMAND ...`` is the same.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+POLICY_HELP = ("a policy: a PPO model folder (e.g. models/pointing_ppo) or .zip saved by 'train' (its "
+               "vecnormalize*.pkl beside it), 'baseline:mrp_pd' (MRP PD, torque actuation), "
+               "'baseline:mrp_pd_thrusters' (the same through RCS thruster allocation; needs "
+               "action_mode thrusters or both), optionally '@gains.yaml', or 'random'")
+
+
+def _json(text: str) -> dict[str, Any]:
+    try:
+        value = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise argparse.ArgumentTypeError(f"not JSON: {e}") from None
+    if not isinstance(value, dict):
+        raise argparse.ArgumentTypeError("must be a JSON object, e.g. '{\"task\": \"pointing_easy\"}'")
+    return value
+
+
+def train_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="slosh-gym train",
+        description="Train a PPO controller (stable-baselines3, CPU) from a YAML run config. Writes the exact "
+                    "config, package versions and git revision, TensorBoard logs, periodic checkpoints, the best "
+                    "model by periodic seeded evaluation and the final model (each with its VecNormalize "
+                    "statistics) into the output folder. Ctrl-C saves final/ and a checkpoint; --resume continues.",
+        epilog="examples:\n  slosh-gym train configs/training/pointing_ppo.yaml\n"
+               "  slosh-gym train configs/training/test_tiny.yaml --timesteps 20000 --output /tmp/run\n"
+               "  slosh-gym train configs/training/pointing_ppo.yaml --resume runs/pointing_ppo/checkpoints/"
+               "ppo_2000000_steps.zip\n  tensorboard --logdir runs/pointing_ppo/tb",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("config", help="run config YAML (configs/training/*.yaml, fields documented in pointing_ppo.yaml) "
+                                  "or the name of one")
+    p.add_argument("--timesteps", type=int, help="override total_timesteps")
+    p.add_argument("--output", help="override output_dir")
+    p.add_argument("--seed", type=int, help="override seed")
+    p.add_argument("--num-envs", type=int, help="override num_envs (sub-envs of the native vector env)")
+    p.add_argument("--resume", metavar="CHECKPOINT",
+                   help="continue from a checkpoint .zip (or a folder with model.zip); its VecNormalize statistics "
+                        "are loaded too")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("-v", "--verbose", action="count", default=0, help="SB3 training log on stdout")
+    return p
+
+
+def main_train(argv: list[str] | None = None) -> int:
+    args = train_parser().parse_args(argv)
+    from agents.train import train
+
+    out = train(args.config, total_timesteps=args.timesteps, output_dir=args.output, resume=args.resume,
+                seed=args.seed, num_envs=args.num_envs, progress_bar=not args.no_progress, verbose=args.verbose)
+    print(f"outputs in {out} (best model: {out / 'best'}, final: {out / 'final'})")
+    return 0
+
+
+def _env_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--env", dest="env_id", help="env id (default: the PPO model's training env, else "
+                                                "SloshGym/Pointing-v0)")
+    p.add_argument("--env-kwargs", type=_json, help="gym.make kwargs as JSON, e.g. '{\"task\": \"pointing_easy\"}' "
+                                                    "or '{\"action_mode\": \"thrusters\"}' (default: the model's)")
+    p.add_argument("--seed", type=int, default=10_000, help="first seed (episode k uses seed + k; default 10000)")
+    p.add_argument("--tol-deg", type=float, default=1.0, help="success: final attitude error <= this [deg] (1.0)")
+    p.add_argument("--tol-rate", type=float, default=0.05, help="success: final rate <= this [deg/s] (0.05)")
+
+
+def evaluate_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="slosh-gym evaluate",
+        description="Run K seeded episodes of each policy on the same seeds; write per-episode metrics "
+                    "(<policy>_episodes.csv), summary.csv/json/md, episode plots and comparison.png; print a "
+                    "summary table.",
+        epilog="examples:\n  slosh-gym evaluate models/pointing_ppo baseline:mrp_pd --episodes 100 --output eval/\n"
+               "  slosh-gym evaluate baseline:mrp_pd_thrusters --env-kwargs '{\"action_mode\": \"thrusters\"}'",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("policies", nargs="+", metavar="POLICY", help=POLICY_HELP)
+    p.add_argument("--episodes", type=int, default=100, help="episodes per policy (default 100)")
+    _env_args(p)
+    p.add_argument("--output", default="eval", help="output folder (default ./eval)")
+    p.add_argument("--plot-episodes", type=int, default=2, help="episodes to plot per policy (the first N seeds; 2)")
+    p.add_argument("--no-plots", action="store_true", help="metrics only")
+    p.add_argument("--names", nargs="+", help="display names of the policies, in order")
+    return p
+
+
+def main_evaluate(argv: list[str] | None = None) -> int:
+    args = evaluate_parser().parse_args(argv)
+    from agents.evaluate import evaluate
+
+    evaluate(args.policies, episodes=args.episodes, seed=args.seed, env_id=args.env_id, env_kwargs=args.env_kwargs,
+             output_dir=args.output, plot_episodes=args.plot_episodes, plots=not args.no_plots,
+             success={"error_deg": args.tol_deg, "rate_deg_s": args.tol_rate}, names=args.names)
+    return 0
+
+
+def rollout_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="slosh-gym rollout",
+        description="Run a few seeded episodes of one policy, print each episode's metrics and write a time-history "
+                    "plot (attitude error, body rates, slosh, propellant, actions) and an .npz of each trajectory.",
+        epilog="example:\n  slosh-gym rollout baseline:mrp_pd --episodes 3 --output rollouts/",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("policy", metavar="POLICY", help=POLICY_HELP)
+    p.add_argument("--episodes", type=int, default=1, help="episodes (default 1)")
+    _env_args(p)
+    p.add_argument("--output", default="rollouts", help="output folder (default ./rollouts)")
+    return p
+
+
+def main_rollout(argv: list[str] | None = None) -> int:
+    args = rollout_parser().parse_args(argv)
+    from pathlib import Path
+
+    import numpy as np
+
+    from agents.evaluate import model_env
+    from agents.plots import plot_episode
+    from agents.policies import load_policy
+    from agents.rollout import run_episodes
+
+    env_id, env_kwargs = args.env_id, args.env_kwargs
+    if env_id is None:
+        env_id, found = model_env(args.policy) or ("SloshGym/Pointing-v0", {})
+        env_kwargs = found if env_kwargs is None else env_kwargs
+    policy = load_policy(args.policy)
+    seeds = list(range(args.seed, args.seed + args.episodes))
+    metrics, trajs = run_episodes(policy, env_id, seeds, env_kwargs or {}, record=True,
+                                  success={"error_deg": args.tol_deg, "rate_deg_s": args.tol_rate})
+    out = Path(args.output)
+    out.mkdir(parents=True, exist_ok=True)
+    for m, tr in zip(metrics, trajs, strict=True):
+        png = plot_episode(tr, out / f"{policy.name}_seed{tr.seed}.png",
+                           title=f"{policy.name} on {env_id}, seed {tr.seed}")
+        np.savez_compressed(out / f"{policy.name}_seed{tr.seed}.npz", **{k: v for k, v in vars(tr).items()
+                                                                          if isinstance(v, np.ndarray)})
+        print(f"seed {m['seed']}: {'success' if m['success'] else 'FAIL'}  final error {m['final_error_deg']:.3f} deg  "
+              f"rate {m['final_rate_deg_s']:.4f} deg/s  settling {m['settling_time_s']:.1f} s  propellant "
+              f"{m['propellant_used_kg']:.3f} kg  peak slosh {m['peak_slosh_deg']:.1f} deg  return {m['return']:.1f}"
+              f"{'  ' + m['termination'] if m['termination'] else ''}  -> {png}")
+    return 0
+
+
+def main_simulate(argv: list[str] | None = None) -> int:
+    from slosh_gym import simulate
+
+    p = argparse.ArgumentParser(prog="slosh-gym simulate", description=simulate.__doc__)
+    simulate.add_arguments(p)
+    return simulate.run(p.parse_args(argv))
+
+
+def main_validate(argv: list[str] | None = None) -> int:
+    from slosh_gym.validation.cli import main as validate
+
+    return validate(argv)
+
+
+def main_demo(argv: list[str] | None = None) -> int:
+    from agents.demo import main_demo as demo
+
+    return demo(argv)
+
+
+# sub-command -> (function(argv) -> exit code, one-line help)
+COMMANDS = {
+    "demo": (main_demo, "the main job: shipped PPO policy vs the MRP baseline, metrics and plots"),
+    "simulate": (main_simulate, "integrate a spacecraft config; energy/momentum drift, mass properties, plots"),
+    "validate": (main_validate, "cross-check the physics against Basilisk (needs the 'validate' extra)"),
+    "train": (main_train, "train a PPO controller from a YAML run config"),
+    "evaluate": (main_evaluate, "seeded evaluation of policies: metrics tables and plots"),
+    "rollout": (main_rollout, "run and plot single episodes of a policy"),
+}
+
+
+def usage() -> str:
+    lines = ["usage: slosh-gym COMMAND [options]   (slosh-gym COMMAND --help for each)", "",
+             "Spacecraft attitude control with fuel slosh and depleting propellant.", "", "commands:"]
+    lines += [f"  {name:<10s} {text}" for name, (_, text) in COMMANDS.items()]
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if not argv or argv[0] in ("-h", "--help"):
+        print(usage())
+        return 0 if argv else 2
+    if argv[0] not in COMMANDS:
+        print(f"slosh-gym: unknown command {argv[0]!r}\n\n{usage()}", file=sys.stderr)
+        return 2
+    return int(COMMANDS[argv[0]][0](argv[1:]) or 0)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,154 @@
+"""Evaluation: K seeded episodes of one or more policies (saved PPO models or baselines) on the
+same seeds; metrics tables (CSV and JSON), a printed summary and PNG plots.
+
+    slosh-gym evaluate models/pointing_ppo baseline:mrp_pd --episodes 100 --seed 10000 --output eval/
+
+Per-episode metrics (``<policy>_episodes.csv``): return, final and RMS attitude error,
+settling time (the time after which the error stays <= the tolerance; NaN if it never does),
+success (final error <= 1 deg and final rate <= 0.05 deg/s, not terminated), propellant used,
+peak slosh angle, peak rate; for Burn-v0 also delta-V achieved and its direction error.
+``summary.csv``/``summary.json`` aggregate them per policy; ``episode_<policy>_seed<s>.png``
+show chosen episodes, ``comparison.png`` the policies side by side.
+
+The env: ``--env``/``--env-kwargs``, else the first PPO model's training config
+(``config.yaml`` beside the model), else ``SloshGym/Pointing-v0`` with its default task.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from agents.policies import Policy, load_policy
+from agents.rollout import DEFAULT_SUCCESS, run_episodes, summarize
+
+SUMMARY_COLUMNS = [
+    ("success_rate", "success", "{:.0%}"),
+    ("mean_final_error_deg", "final err [deg]", "{:.3f}"),
+    ("median_final_error_deg", "median final err", "{:.3f}"),
+    ("mean_rms_error_deg", "RMS err [deg]", "{:.2f}"),
+    ("mean_final_rate_deg_s", "final rate [deg/s]", "{:.4f}"),
+    ("median_settling_time_s", "settling [s]", "{:.1f}"),
+    ("settled_fraction", "settled", "{:.0%}"),
+    ("mean_propellant_used_kg", "propellant [kg]", "{:.3f}"),
+    ("mean_peak_slosh_deg", "peak slosh [deg]", "{:.1f}"),
+    ("mean_peak_rate_deg_s", "peak rate [deg/s]", "{:.2f}"),
+    ("mean_return", "return", "{:.1f}"),
+    ("mean_delta_v_achieved", "dV [m/s]", "{:.3f}"),
+    ("mean_delta_v_direction_error_deg", "dV dir err [deg]", "{:.3f}"),
+]
+
+
+def model_env(spec: str) -> tuple[str, dict[str, Any]] | None:
+    """(env_id, env_kwargs) from a PPO model's config.yaml, if there is one."""
+    if spec.startswith("baseline:") or spec == "random":
+        return None
+    p = Path(spec)
+    for folder in (p if p.is_dir() else p.parent, p.parent.parent):
+        cfg = folder / "config.yaml"
+        if cfg.exists():
+            c = yaml.safe_load(cfg.read_text()) or {}
+            return c.get("env_id", "SloshGym/Pointing-v0"), c.get("env_kwargs") or {}
+    return None
+
+
+def format_table(summaries: dict[str, dict[str, float]]) -> str:
+    """A plain-text table, one row per policy."""
+    cols = [(k, h, f) for k, h, f in SUMMARY_COLUMNS if any(k in s for s in summaries.values())]
+    head = ["policy", *[h for _, h, _ in cols]]
+    rows = [[name, *[("-" if k not in s or (isinstance(s[k], float) and math.isnan(s[k])) else f.format(s[k]))
+                     for k, _, f in cols]] for name, s in summaries.items()]
+    widths = [max(len(str(r[i])) for r in [head, *rows]) for i in range(len(head))]
+
+    def line(r: list[str]) -> str:
+        cells = zip(r, widths, strict=True)
+        return "  ".join(str(c).rjust(w) if i else str(c).ljust(w) for i, (c, w) in enumerate(cells))
+    return "\n".join([line(head), line(["-" * w for w in widths]), *[line(r) for r in rows]])
+
+
+def markdown_table(summaries: dict[str, dict[str, float]]) -> str:
+    cols = [(k, h, f) for k, h, f in SUMMARY_COLUMNS if any(k in s for s in summaries.values())]
+    out = ["| policy | " + " | ".join(h for _, h, _ in cols) + " |", "|---" * (len(cols) + 1) + "|"]
+    for name, s in summaries.items():
+        cells = [("-" if k not in s or (isinstance(s[k], float) and math.isnan(s[k])) else f.format(s[k]))
+                 for k, _, f in cols]
+        out.append(f"| {name} | " + " | ".join(c.replace("%", " %") for c in cells) + " |")
+    return "\n".join(out)
+
+
+def evaluate(policies: list[str | Policy], episodes: int = 100, seed: int = 10_000, env_id: str | None = None,
+             env_kwargs: dict[str, Any] | None = None, output_dir: str | Path | None = "eval",
+             plot_episodes: int | list[int] = 2, plots: bool = True, success: dict[str, float] | None = None,
+             names: list[str] | None = None, verbose: bool = True) -> dict[str, Any]:
+    """Evaluate each policy on seeds ``seed .. seed + episodes - 1``; write the files into
+    ``output_dir`` (None: nothing written) and return {"summaries", "episodes", "files"}."""
+    success = {**DEFAULT_SUCCESS, **(success or {})}
+    specs = [p if isinstance(p, str) else None for p in policies]
+    if env_id is None:
+        found = next((e for e in (model_env(s) for s in specs if s) if e), None)
+        env_id, from_model = found if found else ("SloshGym/Pointing-v0", {})
+        env_kwargs = from_model if env_kwargs is None else env_kwargs
+    env_kwargs = env_kwargs or {}
+    seeds = list(range(seed, seed + episodes))
+    out = Path(output_dir) if output_dir is not None else None
+    if out:
+        out.mkdir(parents=True, exist_ok=True)
+    chosen = list(range(plot_episodes)) if isinstance(plot_episodes, int) else list(plot_episodes)
+    results: dict[str, tuple[list[dict[str, Any]], list[Any]]] = {}
+    files: list[str] = []
+    for k, p in enumerate(policies):
+        pol = load_policy(p) if isinstance(p, str) else p
+        name = names[k] if names and k < len(names) else pol.name
+        base, j = name, 2
+        while name in results:
+            name, j = f"{base}_{j}", j + 1
+        metrics, trajs = run_episodes(pol, env_id, seeds, env_kwargs, record=bool(out and plots), success=success)
+        results[name] = (metrics, trajs)
+        if out:
+            path = out / f"{name}_episodes.csv"
+            with open(path, "w", newline="") as f:
+                w = csv.DictWriter(f, fieldnames=list(metrics[0]))
+                w.writeheader()
+                w.writerows(metrics)
+            files.append(str(path))
+            if plots:
+                from agents.plots import plot_episode
+
+                for i in chosen:
+                    if i < len(trajs):
+                        tr = trajs[i]
+                        files.append(str(plot_episode(tr, out / f"episode_{name}_seed{tr.seed}.png",
+                                                      title=f"{name} on {env_id}, seed {tr.seed}")))
+    summaries = {name: summarize(m) for name, (m, _) in results.items()}
+    if out:
+        (out / "summary.json").write_text(json.dumps({
+            "env_id": env_id, "env_kwargs": env_kwargs, "seeds": [seeds[0], seeds[-1]], "success": success,
+            "policies": {n: {"spec": s if isinstance(s, str) else repr(s), **summaries[n]}
+                         for n, s in zip(results, policies, strict=True)},
+            "episodes": {n: m for n, (m, _) in results.items()}}, indent=1, default=float))
+        keys = sorted({k for s in summaries.values() for k in s})
+        with open(out / "summary.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["policy", *keys])
+            for n, s in summaries.items():
+                w.writerow([n, *[s.get(k, "") for k in keys]])
+        (out / "summary.md").write_text(markdown_table(summaries) + "\n")
+        files += [str(out / "summary.json"), str(out / "summary.csv"), str(out / "summary.md")]
+        if plots:
+            from agents.plots import plot_comparison
+
+            files.append(str(plot_comparison(results, out / "comparison.png", success,
+                                             title=f"{' vs '.join(results)}: {env_id}, seeds {seeds[0]}-{seeds[-1]}")))
+    if verbose:
+        print(f"{env_id} {env_kwargs or ''}: {episodes} episodes, seeds {seeds[0]}..{seeds[-1]}; success = final "
+              f"error <= {success['error_deg']} deg and rate <= {success['rate_deg_s']} deg/s")
+        print(format_table(summaries))
+        if out:
+            print(f"wrote {len(files)} files to {out}/")
+    return {"summaries": summaries, "episodes": {n: m for n, (m, _) in results.items()},
+            "trajectories": {n: t for n, (_, t) in results.items()}, "files": files, "env_id": env_id}

@@ -1,0 +1,53 @@
+"""Evaluation, plots and the command-line front ends (agents.evaluate, agents.plots, agents.cli)."""
+
+import csv
+import json
+
+import pytest
+
+from agents.cli import evaluate_parser, main_evaluate, main_rollout, rollout_parser, train_parser
+
+
+def test_evaluate_command_writes_metrics_and_plots(tmp_path, capsys):
+    out = tmp_path / "eval"
+    rc = main_evaluate(["baseline:mrp_pd", "random", "--episodes", "3", "--seed", "10", "--env-kwargs",
+                        '{"task": "pointing_easy"}', "--output", str(out), "--plot-episodes", "1"])
+    assert rc == 0
+    for name in ("summary.csv", "summary.json", "summary.md", "mrp_pd_episodes.csv", "random_episodes.csv",
+                 "comparison.png", "episode_mrp_pd_seed10.png", "episode_random_seed10.png"):
+        assert (out / name).exists() and (out / name).stat().st_size > 0, name
+    rows = list(csv.DictReader(open(out / "mrp_pd_episodes.csv")))
+    assert [int(r["seed"]) for r in rows] == [10, 11, 12]
+    for key in ("final_error_deg", "rms_error_deg", "settling_time_s", "success", "propellant_used_kg",
+                "peak_slosh_deg", "peak_rate_deg_s"):
+        assert key in rows[0]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["policies"]["mrp_pd"]["success_rate"] == 1.0
+    assert summary["policies"]["random"]["success_rate"] == 0.0
+    assert (out / "comparison.png").read_bytes()[:4] == b"\x89PNG"
+    printed = capsys.readouterr().out
+    assert "mrp_pd" in printed and "success" in printed
+
+
+def test_burn_metrics_include_delta_v(tmp_path):
+    from agents.evaluate import evaluate
+
+    res = evaluate(["baseline:mrp_pd_thrusters@configs/baselines/mrp_pd_burn.yaml"], episodes=2, seed=0,
+                   env_id="SloshGym/Burn-v0", output_dir=tmp_path, plot_episodes=0, verbose=False)
+    m = res["episodes"]["mrp_pd_thrusters"][0]
+    assert m["delta_v_achieved"] > 5.0 and 0.0 <= m["delta_v_direction_error_deg"] < 30.0
+    assert m["termination"] == "burn_complete"
+
+
+def test_rollout_command(tmp_path):
+    assert main_rollout(["baseline:mrp_pd", "--env-kwargs", '{"task": "pointing_easy"}', "--output",
+                         str(tmp_path)]) == 0
+    assert (tmp_path / "mrp_pd_seed10000.png").exists() and (tmp_path / "mrp_pd_seed10000.npz").exists()
+
+
+@pytest.mark.parametrize("parser", [train_parser, evaluate_parser, rollout_parser])
+def test_help(parser, capsys):
+    with pytest.raises(SystemExit) as e:
+        parser().parse_args(["--help"])
+    assert e.value.code == 0
+    assert "example" in capsys.readouterr().out

@@ -1,0 +1,85 @@
+"""PPO training, save/load and resume (agents.train, agents.policies); one short seeded run."""
+
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+pytest.importorskip("stable_baselines3")
+
+from agents.policies import PPOPolicy, RandomPolicy  # noqa: E402
+from agents.rollout import run_episodes, summarize  # noqa: E402
+from agents.train import REPO, load_run_config, train  # noqa: E402
+
+TINY = REPO / "configs" / "training" / "test_tiny.yaml"
+SEEDS = list(range(900, 916))
+STEPS = 40_000
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("tiny")
+    return train(TINY, total_timesteps=STEPS, output_dir=out, progress_bar=False)
+
+
+def _env_kwargs():
+    return yaml.safe_load(TINY.read_text())["env_kwargs"]
+
+
+def test_outputs_and_run_record(run):
+    for rel in ("config.yaml", "run_info.json", "final/model.zip", "final/vecnormalize.pkl", "best/model.zip",
+                "best/vecnormalize.pkl"):
+        assert (run / rel).exists(), rel
+    assert list((run / "checkpoints").glob("ppo_*_steps.zip"))
+    assert list((run / "checkpoints").glob("ppo_vecnormalize_*_steps.pkl"))
+    assert list((run / "tb").rglob("events.out.tfevents.*"))
+    info = json.loads((run / "run_info.json").read_text())
+    assert info["versions"]["stable-baselines3"] and info["versions"]["torch"]
+    assert "revision" in info["git"] and info["timesteps"] >= STEPS and not info["interrupted"]
+    cfg = yaml.safe_load((run / "config.yaml").read_text())
+    assert cfg["total_timesteps"] == STEPS and cfg["env_kwargs"] == _env_kwargs()
+
+
+def test_short_ppo_run_beats_a_random_policy(run):
+    kw = _env_kwargs()
+    ppo = summarize(run_episodes(PPOPolicy.load(run / "final"), "SloshGym/Pointing-v0", SEEDS, kw)[0])
+    rnd = summarize(run_episodes(RandomPolicy(0), "SloshGym/Pointing-v0", SEEDS, kw)[0])
+    # a step earns <= 2; 200 steps: random ~170, doing nothing ~200, holding the target ~400
+    assert ppo["mean_return"] > rnd["mean_return"] + 60.0, (ppo["mean_return"], rnd["mean_return"])
+    assert ppo["mean_final_error_deg"] < 3.0, ppo["mean_final_error_deg"]
+
+
+def test_save_load_round_trip_gives_identical_actions(run):
+    from stable_baselines3 import PPO
+
+    loaded = PPOPolicy.load(run / "final")
+    again = PPOPolicy.load(run / "final")
+    model = PPO.load(run / "final" / "model.zip", device="cpu")
+    rng = np.random.default_rng(3)
+    obs = rng.uniform(-1, 1, (32, loaded.model.observation_space.shape[0])).astype(np.float32)
+    a1 = loaded.act(obs)
+    a2 = again.act(obs)
+    a3, _ = model.predict(loaded.normalize(obs), deterministic=True)
+    np.testing.assert_array_equal(a1, a2)
+    np.testing.assert_array_equal(a1, np.clip(a3, -1, 1))
+    # evaluation with both copies: identical per-episode metrics
+    m1, _ = run_episodes(loaded, "SloshGym/Pointing-v0", SEEDS[:4], _env_kwargs())
+    m2, _ = run_episodes(again, "SloshGym/Pointing-v0", SEEDS[:4], _env_kwargs())
+    assert m1 == m2
+
+
+def test_resume_continues_the_step_count(run, tmp_path):
+    ckpt = sorted((run / "checkpoints").glob("ppo_*_steps.zip"), key=lambda p: int(p.stem.split("_")[1]))[0]
+    steps = int(ckpt.stem.split("_")[1])
+    out = train(TINY, total_timesteps=steps + 4096, output_dir=tmp_path, resume=ckpt, progress_bar=False)
+    info = json.loads((out / "run_info.json").read_text())
+    assert info["resumed_from"] == str(ckpt)
+    assert steps + 4096 <= info["timesteps"] < steps + 2 * 4096 + 1024
+
+
+def test_run_config_validation():
+    with pytest.raises(ValueError, match="unknown keys"):
+        load_run_config({"num_envz": 3})
+    with pytest.raises(ValueError, match="batch_size"):
+        load_run_config({"num_envs": 2, "ppo": {"n_steps": 8, "batch_size": 64}})
