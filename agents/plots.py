@@ -17,6 +17,17 @@ def _plt():
     return plt
 
 
+def _save(fig: Any, path: str | Path, title: str) -> Path:
+    """Title, lay out, write (creating the folder) and close a figure."""
+    fig.suptitle(title)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=90)
+    _plt().close(fig)
+    return path
+
+
 def plot_episode(traj: Any, path: str | Path, title: str = "", action_labels: list[str] | None = None) -> Path:
     """Attitude error, body rates, slosh angles, propellant and actions versus time (one episode)."""
     plt = _plt()
@@ -53,13 +64,7 @@ def plot_episode(traj: Any, path: str | Path, title: str = "", action_labels: li
     if n_act <= 6:
         ax[4].legend(loc="upper right", fontsize=7, ncol=n_act)
     ax[4].set_xlabel("time [s]")
-    fig.suptitle(title or f"episode seed {traj.seed}")
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+    return _save(fig, path, title or f"episode seed {traj.seed}")
 
 
 def _stack(trajs: list[Any], attr: str) -> np.ndarray:
@@ -113,10 +118,4 @@ def plot_comparison(results: dict[str, tuple[list[dict[str, Any]], list[Any]]], 
     ax[1, 1].set(ylabel="success rate [%]",
                  title=f"success: final error <= {success['error_deg']} deg, rate <= {success['rate_deg_s']} deg/s")
     n_ep = len(results[names[0]][0]) if names else 0
-    fig.suptitle(title or f"{' vs '.join(names)} on {n_ep} seeded episodes")
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+    return _save(fig, path, title or f"{' vs '.join(names)} on {n_ep} seeded episodes")
