@@ -78,12 +78,22 @@ FIRST_STEP = (
 )
 
 
-def first_step_seconds(cache_dir: str | None) -> float:
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
+# the floor: numpy + numba imported and one trivial cached njit function called (numba's own
+# first-dispatch cost), measured the same way in the same run
+FLOOR = (
+    "import time; t0 = time.perf_counter(); import numpy, numba; import floor_module; floor_module.f(1.0); "
+    "print(time.perf_counter() - t0)"
+)
+FLOOR_MODULE = "import numba\n\n\n@numba.njit(cache=True)\ndef f(x):\n    return x + 1.0\n"
+
+
+def fresh_process_seconds(code: str, cache_dir: str | None, path: str = str(ROOT)) -> tuple[float, float]:
+    """(seconds inside the process, seconds including interpreter start) of running ``code``."""
+    env = dict(os.environ, PYTHONPATH=path)
     if cache_dir:
         env["NUMBA_CACHE_DIR"] = cache_dir
     t = time.perf_counter()
-    out = subprocess.run([sys.executable, "-c", FIRST_STEP], env=env, check=True, capture_output=True, text=True)
+    out = subprocess.run([sys.executable, "-c", code], env=env, check=True, capture_output=True, text=True)
     total = time.perf_counter() - t
     return float(out.stdout.strip().splitlines()[-1]), total
 
@@ -111,11 +121,16 @@ def main() -> None:
         print(f"  {n_env:5d} spacecraft   wall {rate / 1e6:6.3f} M steps/s   cpu {cpu:6.0f} ns per spacecraft-step")
 
     print("\n-- fresh process to the first step --")
-    warm, warm_total = first_step_seconds(None)
-    print(f"  warm cache   {warm:6.3f} s in-process  ({warm_total:.3f} s including interpreter start)")
     with tempfile.TemporaryDirectory() as d:
-        cold, cold_total = first_step_seconds(d)
-    print(f"  empty cache  {cold:6.3f} s in-process  ({cold_total:.3f} s including interpreter start)")
+        Path(d, "floor_module.py").write_text(FLOOR_MODULE)
+        fresh_process_seconds(FLOOR, None, d)  # fill its cache
+        floor = min(fresh_process_seconds(FLOOR, None, d)[0] for _ in range(3))
+    warm = min(fresh_process_seconds(FIRST_STEP, None)[0] for _ in range(3))
+    print(f"  warm cache   {warm:6.3f} s in-process   (floor: numpy + numba + one trivial cached njit call "
+          f"{floor:.3f} s; slosh_gym adds {warm - floor:+.3f} s)")
+    with tempfile.TemporaryDirectory() as d:
+        cold, _ = fresh_process_seconds(FIRST_STEP, d)
+    print(f"  empty cache  {cold:6.3f} s in-process   (full compile of the core)")
 
 
 if __name__ == "__main__":
