@@ -5,7 +5,7 @@ env_id: SloshGym/Burn-v0
 env_kwargs: {}                 # gym.make_vec kwargs: task, spacecraft, task overrides
 num_envs: 64                   # sub-envs of the native vector env (one compiled call per step)
 seed: 0
-total_timesteps: 3_000_000  # policy decisions (x action_repeat env steps)
+total_timesteps: 1_500_000  # policy decisions (x action_repeat env steps)
 output_dir: runs/burn_ppo
 torch_threads: 1
 action_repeat: 2               # decide every 2 env steps (0.4 s)
@@ -27,6 +27,6 @@ ppo:
   net_arch: [64, 64]
   activation: tanh
   log_std_init: -0.5
-reward_shaping: {precision_weight: 0.0, error_scale_deg: 2.0, rate_scale_deg_s: 0.1}
+reward_shaping: {precision_weight: 2.0, error_scale_deg: 2.0, rate_scale_deg_s: 0.1, progress_weight: 200.0}
 eval: {freq: 100_000, episodes: 32, seed: 5000, env_kwargs: null}
 checkpoint_freq: 500_000
