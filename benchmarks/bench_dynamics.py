@@ -35,19 +35,19 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from slosh_gym.config import load_spacecraft_config, to_dict  # noqa: E402
-from slosh_gym.dynamics.integrator import rk4_advance, rk4_advance_batch  # noqa: E402
+from slosh_gym.dynamics.integrator import rk4_advance_batch, rk4_run  # noqa: E402
 from slosh_gym.spacecraft import Spacecraft  # noqa: E402
 
 
 def ns_per_step(cfg, dt: float, n: int, repeats: int) -> tuple[float, float]:
     """(wall, thread-CPU) ns per RK4 step, best of repeats."""
     sc = Spacecraft(cfg)
-    rk4_advance(sc.p, sc.ip, sc.x, sc.u, dt, 10)
+    rk4_run(sc.p, sc.ip, sc.x, sc.u, dt, 10, sc.scratch)
     wall = cpu = np.inf
     for _ in range(repeats):
         x = sc.x0.copy()
         t, c = time.perf_counter(), time.thread_time()
-        rk4_advance(sc.p, sc.ip, x, sc.u, dt, n)
+        rk4_run(sc.p, sc.ip, x, sc.u, dt, n, sc.scratch)
         wall = min(wall, (time.perf_counter() - t) / n)
         cpu = min(cpu, (time.thread_time() - c) / n)
     return wall * 1e9, cpu * 1e9
@@ -60,12 +60,13 @@ def batch_rate(cfg, n_env: int, dt: float, steps: int, repeats: int) -> tuple[fl
     X = np.tile(sc.x0, (n_env, 1))
     U = np.tile(sc.u, (n_env, 1))
     status = np.zeros(n_env, dtype=np.int64)
-    rk4_advance_batch(P, sc.ip, X, U, dt, 2, status)
+    S = np.empty((n_env, sc.scratch.shape[0]))
+    rk4_advance_batch(P, sc.ip, X, U, dt, 2, status, S)
     wall = cpu = np.inf
     for _ in range(repeats):
         X[:] = sc.x0
         t, c = time.perf_counter(), time.process_time()
-        rk4_advance_batch(P, sc.ip, X, U, dt, steps, status)
+        rk4_advance_batch(P, sc.ip, X, U, dt, steps, status, S)
         wall = min(wall, time.perf_counter() - t)
         cpu = min(cpu, time.process_time() - c)
     return n_env * steps / wall, cpu / (n_env * steps) * 1e9

@@ -17,7 +17,7 @@ import numpy as np
 from slosh_gym.config import SpacecraftConfig, load_spacecraft_config
 from slosh_gym.dynamics import layout as L
 from slosh_gym.dynamics.equations import energy_momentum, equations_of_motion, mass_properties, work_size
-from slosh_gym.dynamics.integrator import NON_FINITE, rk4_advance
+from slosh_gym.dynamics.integrator import NON_FINITE, rk4_run, scratch_size
 from slosh_gym.dynamics.tank_models import EMPTYING, TANK_MODEL_NAMES, fuel_density
 
 
@@ -104,6 +104,7 @@ class Spacecraft:
         self.n_tanks = len(self.config.tanks)
         self.n_thrusters = len(self.config.thrusters)
         self.u = np.zeros(L.U_THROTTLE + self.n_thrusters)
+        self.scratch = np.empty(scratch_size(self.ip, self.x.shape[0], self.u.shape[0]))  # for rk4_run
         self.time = 0.0
 
     # ---- stepping ---------------------------------------------------------------------------
@@ -135,7 +136,7 @@ class Spacecraft:
             raise ValueError(f"n_steps: must be a whole number >= 0 (got {n_steps!r})")
         self.set_inputs(torque_B, throttle)
         start = self.x.copy()
-        status = rk4_advance(self.p, self.ip, self.x, self.u, float(dt), int(n_steps))
+        status = rk4_run(self.p, self.ip, self.x, self.u, float(dt), int(n_steps), self.scratch)
         if status == NON_FINITE:
             self.x[:] = start
             raise DynamicsDivergedError(

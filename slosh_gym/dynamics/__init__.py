@@ -1,7 +1,7 @@
 """Compiled dynamics core: rigid hub + spherical-pendulum slosh + fuel tanks + thrusters.
 
 No Gymnasium here. Python objects build and inspect (``slosh_gym.spacecraft``); stepping runs
-in numba-compiled code over flat arrays (``integrator.rk4_advance`` / ``rk4_advance_batch``).
+in numba-compiled code over flat arrays (``integrator.rk4_run`` / ``rk4_advance_batch``).
 """
 
 from slosh_gym.dynamics._cache_guard import drop_stale_cache

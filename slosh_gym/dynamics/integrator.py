@@ -88,10 +88,28 @@ def all_finite(x):
     return True
 
 
+@jit
+def scratch_size(ip, n_x, n_u):
+    """Length of the scratch array of ``rk4_run``: five state-sized stage arrays, the held
+    inputs and the equations' work array."""
+    return 5 * n_x + n_u + work_size(n_pend(ip), n_tank(ip))
+
+
 @kernel
-def rk4_steps(p, ip, x, u, dt, n_steps, k1, k2, k3, k4, xt, u_eff, w):
-    """The RK4 loop of ``rk4_advance`` over caller-provided scratch (no allocation)."""
+def rk4_run(p, ip, x, u, dt, n_steps, s):
+    """Advance x in place by n_steps RK4 steps of dt with inputs u held, over caller-owned
+    scratch s (length ``scratch_size``; no allocation); returns a status.
+
+    On NON_FINITE, x holds the last finite state (the failing step is discarded)."""
     nx = x.shape[0]
+    nu = u.shape[0]
+    k1 = s[0:nx]
+    k2 = s[nx:2 * nx]
+    k3 = s[2 * nx:3 * nx]
+    k4 = s[3 * nx:4 * nx]
+    xt = s[4 * nx:5 * nx]
+    u_eff = s[5 * nx:5 * nx + nu]
+    w = s[5 * nx + nu:]
     h2 = 0.5 * dt
     h6 = dt / 6.0
     for _ in range(n_steps):
@@ -118,19 +136,13 @@ def rk4_steps(p, ip, x, u, dt, n_steps, k1, k2, k3, k4, xt, u_eff, w):
 
 @jit
 def rk4_advance(p, ip, x, u, dt, n_steps):
-    """Advance x in place by n_steps RK4 steps of dt with inputs u held; returns a status.
-
-    On NON_FINITE, x holds the last finite state (the failing step is discarded)."""
-    nx = x.shape[0]
-    return rk4_steps(
-        p, ip, x, u, dt, n_steps,
-        np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx),
-        np.empty(u.shape[0]), np.empty(work_size(n_pend(ip), n_tank(ip))),
-    )
+    """``rk4_run`` with its scratch allocated here (convenient; hot loops hold their own)."""
+    return rk4_run(p, ip, x, u, dt, n_steps, np.empty(scratch_size(ip, x.shape[0], u.shape[0])))
 
 
 @pjit
-def rk4_advance_batch(P, ip, X, U, dt, n_steps, status):
-    """rk4_advance for each row of X (parameters P[i], inputs U[i]) in parallel."""
+def rk4_advance_batch(P, ip, X, U, dt, n_steps, status, S):
+    """``rk4_run`` for each row of X (parameters P[e], inputs U[e], scratch S[e] of length
+    ``scratch_size``) in parallel."""
     for e in nb.prange(X.shape[0]):
-        status[e] = rk4_advance(P[e], ip, X[e], U[e], dt, n_steps)
+        status[e] = rk4_run(P[e], ip, X[e], U[e], dt, n_steps, S[e])

@@ -21,7 +21,7 @@ from gymnasium import spaces
 
 from slosh_gym.config import SpacecraftConfig
 from slosh_gym.dynamics import layout as L
-from slosh_gym.dynamics.integrator import OK, rk4_advance
+from slosh_gym.dynamics.integrator import OK, rk4_run
 from slosh_gym.envs import kernels as K
 from slosh_gym.envs.randomization import Randomizer
 from slosh_gym.envs.task import TaskConfig, load_task_config
@@ -229,7 +229,7 @@ class SloshEnv(gym.Env[np.ndarray, np.ndarray]):
             raise ValueError(f"action: must have shape ({m.n_action},) (got {act.shape})")
         if not K.apply_action(act, self._a, sc.u, self._ep, m.agent_thr, m.ki):
             raise ValueError(f"action: must be finite (got {act.tolist()})")
-        if rk4_advance(sc.p, sc.ip, sc.x, sc.u, self._dt, self._substeps) != OK:
+        if rk4_run(sc.p, sc.ip, sc.x, sc.u, self._dt, self._substeps, sc.scratch) != OK:
             raise DynamicsDivergedError(f"state became non-finite after t={sc.time:.3f} s; reset the env "
                                         f"(integrator_dt={self._dt} may be too large)")
         sc.time += self.task.control_period

@@ -33,7 +33,7 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from slosh_gym.dynamics.integrator import OK, rk4_advance_batch
+from slosh_gym.dynamics.integrator import OK, rk4_advance_batch, scratch_size
 from slosh_gym.envs import kernels as K
 from slosh_gym.envs.core import SLOSH_KEY, TERMINATION_KEY, TaskModel
 from slosh_gym.envs.task import load_task_config
@@ -71,6 +71,7 @@ class SloshVectorEnv(VectorEnv):
         self.EP, self.A, self.OBS, self.OUT = m.buffers(num_envs)
         self.elapsed = np.zeros(num_envs, dtype=np.int64)
         self._status = np.zeros(num_envs, dtype=np.int64)
+        self._scratch = np.empty((num_envs, scratch_size(m.ip, self.X.shape[1], self.U.shape[1])))
         self._rngs: list[np.random.Generator | None] = [None] * num_envs
 
     def reset(self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None
@@ -103,7 +104,8 @@ class SloshVectorEnv(VectorEnv):
         bad = K.apply_action_batch(act, self.A, self.U, self.EP, m.agent_thr, m.ki)
         if bad >= 0:
             raise ValueError(f"actions[{bad}]: must be finite (got {act[bad].tolist()})")
-        rk4_advance_batch(self.P, m.ip, self.X, self.U, self.task.integrator_dt, self.task.substeps, self._status)
+        rk4_advance_batch(self.P, m.ip, self.X, self.U, self.task.integrator_dt, self.task.substeps, self._status,
+                          self._scratch)
         if np.any(self._status != OK):
             raise DynamicsDivergedError(f"sub-envs {np.flatnonzero(self._status != OK).tolist()}: state became "
                                         f"non-finite; reset them (integrator_dt={self.task.integrator_dt})")
