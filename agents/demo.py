@@ -14,7 +14,7 @@ SHIPPED_MODEL = Path(__file__).resolve().parent.parent / "models" / "pointing_pp
 def demo_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="slosh-gym demo", description=__doc__)
     p.add_argument("--episodes", type=int, default=100,
-                   help="seeded episodes per controller (default 100, the README table; ~30 s)")
+                   help="seeded episodes per controller (default 100, the README table; ~10 s)")
     p.add_argument("--seed", type=int, default=10_000, help="first seed (default 10000, as in the README table)")
     p.add_argument("--output", type=Path, default=Path("outputs/demo"), help="output folder (default outputs/demo)")
     p.add_argument("--model", type=Path, default=SHIPPED_MODEL, help="PPO model folder (default: the shipped one)")
