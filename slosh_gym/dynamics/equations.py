@@ -42,7 +42,13 @@ from slosh_gym.dynamics.pendulum import W_PEND_SIZE
 @jit
 def work_size(n_pendulums: int, n_tanks: int) -> int:
     """Length of the scratch array ``w`` used by ``equations_of_motion``."""
-    return n_pendulums * W_PEND_SIZE + 3 * n_tanks
+    return n_pendulums * W_PEND_SIZE + n_tanks * (3 + tank.W_TANK_SIZE)
+
+
+@inline
+def w_tank(ip, i):
+    """Offset of tank i's scratch (after the pendulums' and the three per-tank flow blocks)."""
+    return n_pend(ip) * W_PEND_SIZE + 3 * n_tank(ip) + i * tank.W_TANK_SIZE
 
 
 @inline
@@ -95,7 +101,7 @@ def system_mass_props(p, ip, x, w, f, coupled):
     for i in range(nt):
         xo = x_tank(ip, i)
         mdot = share_rate(w, f, nt, i, x[xo + X_TANK_MASS]) if coupled else 0.0
-        m, si, sip, ii, iip = tank.mass_props(p, p_tank(ip, i), tank_model(ip, i), x, xo, mdot)
+        m, si, sip, ii, iip = tank.mass_props(p, p_tank(ip, i), tank_model(ip, i), x, xo, mdot, w, w_tank(ip, i))
         m_sc += m
         s = v.add(s, si)
         s_p = v.add(s_p, sip)
@@ -124,7 +130,7 @@ def feed_line_torque(p, ip, x, w, f, k, omega, q):
     r_n = v.load3(p, p_thr(ip, k) + P_THR_R)
     xo = x_tank(ip, i)
     m = x[xo + X_TANK_MASS]
-    r, rp, _, _, _ = tank.fuel_state(p, p_tank(ip, i), tank_model(ip, i), m, share_rate(w, f, nt, i, m))
+    r, rp, _ = tank.cached_motion(w, w_tank(ip, i))
     h_rate = v.scale(m, v.add(v.cross(rp, r_n), v.cross(omega, v.cross(r, r_n))))
     for j in range(n_pend(ip)):
         if pend_tank(ip, j) == i:
@@ -165,7 +171,7 @@ def equations_of_motion(p, ip, x, u, xdot, w):
             xo = x_tank(ip, i)
             mdot = share_rate(w, f, nt, i, x[xo + X_TANK_MASS])
             if mdot != 0.0:  # the terms vanish without flow
-                dvT, dvR = tank.contributions(p, p_tank(ip, i), tank_model(ip, i), x, xo, omega, mdot)
+                dvT, dvR = tank.contributions(x, xo, omega, mdot, w, w_tank(ip, i))
                 vT = v.add(vT, dvT)
                 vR = v.add(vR, dvR)
     for k in range(n_thr(ip)):

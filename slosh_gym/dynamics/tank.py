@@ -39,11 +39,18 @@ def fuel_state(p, po, model, m, mdot):
     return r, v.scale(zd, k3), v.scale(zdd, k3), axisymmetric(k3, ip_, ia), axisymmetric(k3, ipd, iad)
 
 
+W_TANK_SIZE = 9  # per-tank scratch: r_FcB, r', r'' of one derivative evaluation
+
+
 @jit
-def mass_props(p, po, model, x, xo, mdot):
-    """(m, m r, (m r)', [I_fuel,B], [I_fuel,B]') — Eqs. 18-19, 43, 46."""
+def mass_props(p, po, model, x, xo, mdot, w, wo):
+    """(m, m r, (m r)', [I_fuel,B], [I_fuel,B]') — Eqs. 18-19, 43, 46. Keeps the propellant
+    CoM motion (r, r', r'') in w[wo:wo + W_TANK_SIZE] for ``contributions`` and the feed line."""
     m = x[xo + X_TANK_MASS]
-    r, rp, _, i_fc, i_fc_p = fuel_state(p, po, model, m, mdot)
+    r, rp, rpp, i_fc, i_fc_p = fuel_state(p, po, model, m, mdot)
+    v.store3(w, wo, r)
+    v.store3(w, wo + 3, rp)
+    v.store3(w, wo + 6, rpp)
     rrt = v.tilde_tilde_t(r)
     drrt = v.msub(v.mscale(2.0 * v.dot(r, rp), v.EYE33), v.madd(v.outer(rp, r), v.outer(r, rp)))
     i_b = v.madd(i_fc, v.mscale(m, rrt))
@@ -52,11 +59,17 @@ def mass_props(p, po, model, x, xo, mdot):
 
 
 @jit
-def contributions(p, po, model, x, xo, omega, mdot):
+def cached_motion(w, wo):
+    """(r_FcB, r', r'') stored by ``mass_props`` in this evaluation."""
+    return v.load3(w, wo), v.load3(w, wo + 3), v.load3(w, wo + 6)
+
+
+@jit
+def contributions(x, xo, omega, mdot, w, wo):
     """Terms of the moving propellant CoM in Eq. 31 (-2 mdot r' - m r'') and in Eq. 53
     (-m [r~] r'' - m [w~][r~] r' - mdot [r~] r'); (dvTrans, dvRot)."""
     m = x[xo + X_TANK_MASS]
-    r, rp, rpp, _, _ = fuel_state(p, po, model, m, mdot)
+    r, rp, rpp = cached_motion(w, wo)
     dvT = v.scale(-1.0, v.add(v.scale(m, rpp), v.scale(2.0 * mdot, rp)))
     rt = v.tilde(r)
     dvR = v.scale(
