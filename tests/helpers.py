@@ -5,9 +5,8 @@ from __future__ import annotations
 import copy
 from typing import Any
 
-import numpy as np
-
 from slosh_gym.config import load_spacecraft_config, to_dict
+from slosh_gym.simulate import relative_change
 from slosh_gym.spacecraft import Spacecraft
 
 QUANTITIES = ("orb_energy", "rot_energy", "orb_ang_mom_N", "rot_ang_mom_C_N")
@@ -22,13 +21,10 @@ def memo_case(**changes: Any) -> dict[str, Any]:
 
 
 def relative_drift(before: dict[str, Any], after: dict[str, Any]) -> dict[str, float]:
-    """Max over components of |after - before| / |before| for each conserved quantity."""
-    out = {}
-    for key in QUANTITIES:
-        a = np.atleast_1d(before[key])
-        b = np.atleast_1d(after[key])
-        out[key] = float(np.max(np.abs(b - a) / np.abs(a)))
-    return out
+    """Max over components of |after - before| / |before| for each conserved quantity
+    (``slosh_gym.simulate.relative_change``, without lin_mom_N)."""
+    drift = relative_change(before, after)
+    return {key: drift[key] for key in QUANTITIES}
 
 
 def run_drift(config: Any, dt: float, duration: float, record: int = 0) -> tuple[dict[str, float], Spacecraft]:

@@ -17,6 +17,7 @@ from slosh_gym.config import load_spacecraft_config, to_dict
 from slosh_gym.dynamics import layout as L
 from slosh_gym.dynamics.attitude import mrp_to_dcm
 from slosh_gym.envs import PointingEnv
+from tests.helpers import relative_drift
 from tests.test_envs_config import NO_RANDOMIZATION
 
 STILL = {"max_error_deg": 0.0, "max_rate_deg_s": 0.0, "slosh_angle_deg": 0.0, "slosh_rate_deg_s": 0.0}
@@ -262,11 +263,6 @@ def conserved(env: PointingEnv) -> dict[str, Any]:
     em = env.spacecraft.energy_momentum()
     assert set(em) == {"orb_energy", "rot_energy", "orb_ang_mom_N", "rot_ang_mom_C_N", "lin_mom_N"}
     return em
-
-
-def relative_drift(a: dict[str, Any], b: dict[str, Any]) -> dict[str, float]:
-    return {k: float(np.linalg.norm(np.asarray(b[k]) - a[k]) / np.linalg.norm(a[k]))
-            for k in ("orb_energy", "rot_energy", "orb_ang_mom_N", "rot_ang_mom_C_N")}
 
 
 def undamped_geo_sat() -> dict[str, Any]:
