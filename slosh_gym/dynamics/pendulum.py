@@ -45,7 +45,6 @@ from slosh_gym.dynamics.layout import (
 
 # per-pendulum scratch: a_phi(3), b_phi(3), c_phi, a_th(3), b_th(3), c_th (Eqs. 52, 58), then the
 # cached kinematics of one evaluation: l, cos th, sin th, e_phi, e_th, r_PcB, l', l''_0
-W_COEF = 0
 W_KIN = 14
 W_PEND_SIZE = 32
 RESET_COS = math.sqrt(0.5)  # reset P0 when |cos(theta)| < sqrt(2)/2 (memo §7, NOTES.md)
