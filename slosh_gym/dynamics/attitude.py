@@ -40,6 +40,23 @@ def mrp_to_dcm(s):
 
 
 @jit
+def mrp_rotate_to_N(s, a):
+    """[BN]^T a: N components of the vector with B components a, without forming the DCM
+    ([BN] = I + (8 [s~]^2 - 4 (1 - s.s) [s~]) / (1 + s.s)^2)."""
+    q = s[0] * s[0] + s[1] * s[1] + s[2] * s[2]
+    d = 1.0 + q
+    k = 1.0 / (d * d)
+    sa = (s[1] * a[2] - s[2] * a[1], s[2] * a[0] - s[0] * a[2], s[0] * a[1] - s[1] * a[0])
+    ssa = (s[1] * sa[2] - s[2] * sa[1], s[2] * sa[0] - s[0] * sa[2], s[0] * sa[1] - s[1] * sa[0])
+    c = 4.0 * (1.0 - q)
+    return (
+        a[0] + k * (8.0 * ssa[0] + c * sa[0]),
+        a[1] + k * (8.0 * ssa[1] + c * sa[1]),
+        a[2] + k * (8.0 * ssa[2] + c * sa[2]),
+    )
+
+
+@jit
 def mrp_shadow_if_needed(x, i):
     """Switch sigma stored at x[i:i+3] to its shadow set when |sigma| > 1 (in place)."""
     q = x[i] * x[i] + x[i + 1] * x[i + 1] + x[i + 2] * x[i + 2]

@@ -7,11 +7,9 @@ write its own state derivatives — Basilisk's state-effector pattern over flat 
 
 from __future__ import annotations
 
-import numpy as np
-
 from slosh_gym.dynamics import hub, pendulum, tank, thruster
 from slosh_gym.dynamics import vec3 as v
-from slosh_gym.dynamics.attitude import mrp_rate, mrp_to_dcm
+from slosh_gym.dynamics.attitude import mrp_rate, mrp_rotate_to_N, mrp_to_dcm
 from slosh_gym.dynamics.jit import inline, jit, kernel
 from slosh_gym.dynamics.layout import (
     IP_COUPLED,
@@ -79,35 +77,31 @@ def share_rate(w, f, nt, i, m):
 
 
 @inline
-def system_mass_props(p, ip, x, w, f, coupled):
-    """(m_sc, m_sc c, (m_sc c)', [I_sc,B], [I_sc,B]') summed over hub, pendulums and tanks
-    (memo 000 Eqs. 3, 22-24; memo 001 Eqs. 18-19, 42-46). Mass rates enter only when
-    ``coupled``; w/f are the flows from ``propellant_flows``."""
-    npd = n_pend(ip)
+def add_terms(a, b):
+    """Sum of two effector term tuples (s, s', h, h', A, B, D, vTrans, vRot)."""
+    return (v.add(a[0], b[0]), v.add(a[1], b[1]), v.add(a[2], b[2]), v.add(a[3], b[3]),
+            v.madd(a[4], b[4]), v.madd(a[5], b[5]), v.madd(a[6], b[6]), v.add(a[7], b[7]), v.add(a[8], b[8]))
+
+
+@inline
+def effector_terms(p, ip, x, omega, w, f, coupled):
+    """The hub's, pendulums' and tanks' terms summed (memo 000 Eqs. 22-24, 68-73; memo 001
+    Eqs. 18-19, 31, 42-46, 53): (s, s', h, h', A, B, D, vTrans, vRot) with s = m_sc c,
+    h = [I_sc,B] w, h' = [I_sc,B]' w, A, B, D the blocks of the mass matrix (C = B^T) and the
+    effectors' own right-hand sides. Mass rates enter only when ``coupled``; w/f are the
+    flows from ``propellant_flows``."""
     nt = n_tank(ip)
-    m_sc, s, i_sc = hub.mass_props(p)
-    s_p = v.ZERO3
-    i_sc_p = v.ZERO33
-    for j in range(npd):
+    terms = hub.system_terms(p, omega)
+    for j in range(n_pend(ip)):
         xo = x_pend(ip, j)
         mdot = share_rate(w, f, nt, pend_tank(ip, j), x[xo + X_PEND_MASS]) if coupled else 0.0
-        pendulum.cache_kinematics(p, p_pend(ip, j), x, xo, w, j * W_PEND_SIZE)
-        m, sj, sjp, ij, ijp = pendulum.mass_props(x, xo, w, j * W_PEND_SIZE, mdot)
-        m_sc += m
-        s = v.add(s, sj)
-        s_p = v.add(s_p, sjp)
-        i_sc = v.madd(i_sc, ij)
-        i_sc_p = v.madd(i_sc_p, ijp)
+        terms = add_terms(terms, pendulum.system_terms(p, p_pend(ip, j), x, xo, omega, mdot, w, j * W_PEND_SIZE))
     for i in range(nt):
         xo = x_tank(ip, i)
         mdot = share_rate(w, f, nt, i, x[xo + X_TANK_MASS]) if coupled else 0.0
-        m, si, sip, ii, iip = tank.mass_props(p, p_tank(ip, i), tank_model(ip, i), x, xo, mdot, w, w_tank(ip, i))
-        m_sc += m
-        s = v.add(s, si)
-        s_p = v.add(s_p, sip)
-        i_sc = v.madd(i_sc, ii)
-        i_sc_p = v.madd(i_sc_p, iip)
-    return m_sc, s, s_p, i_sc, i_sc_p
+        terms = add_terms(terms, tank.system_terms(p, p_tank(ip, i), tank_model(ip, i), x, xo, omega, mdot,
+                                                   w, w_tank(ip, i)))
+    return terms
 
 
 @inline
@@ -135,7 +129,7 @@ def feed_line_torque(p, ip, x, w, f, k, omega, q):
     for j in range(n_pend(ip)):
         if pend_tank(ip, j) == i:
             m = x[x_pend(ip, j) + X_PEND_MASS]
-            _, _, _, _, _, r, rp, _ = pendulum.cached_kinematics(w, j * W_PEND_SIZE)
+            r, rp = pendulum.cached_motion(w, j * W_PEND_SIZE)
             h_rate = v.add(h_rate, v.scale(m, v.add(v.cross(rp, r_n), v.cross(omega, v.cross(r, r_n)))))
     return v.scale(-q / total, h_rate)
 
@@ -150,30 +144,10 @@ def equations_of_motion(p, ip, x, u, xdot, w):
     sigma = v.load3(x, X_SIGMA_BN)
     f = propellant_flows(p, ip, x, u, w)
 
-    m_sc, s, s_p, i_sc, i_sc_p = system_mass_props(p, ip, x, w, f, coupled)
-
-    # back-substitution system (memo 000 Eqs. 68-74)
-    A, B, C, D, vT, vR = hub.system_terms(m_sc, s, s_p, i_sc, i_sc_p, omega, v.load3(u, U_TORQUE_B))
-    for j in range(npd):
-        xo = x_pend(ip, j)
-        mdot = share_rate(w, f, nt, pend_tank(ip, j), x[xo + X_PEND_MASS]) if coupled else 0.0
-        dA, dB, dC, dD, dvT, dvR = pendulum.contributions(
-            p, p_pend(ip, j), x, xo, omega, mdot, w, j * W_PEND_SIZE
-        )
-        A = v.madd(A, dA)
-        B = v.madd(B, dB)
-        C = v.madd(C, dC)
-        D = v.madd(D, dD)
-        vT = v.add(vT, dvT)
-        vR = v.add(vR, dvR)
-    if coupled:
-        for i in range(nt):
-            xo = x_tank(ip, i)
-            mdot = share_rate(w, f, nt, i, x[xo + X_TANK_MASS])
-            if mdot != 0.0:  # the terms vanish without flow
-                dvT, dvR = tank.contributions(x, xo, omega, mdot, w, w_tank(ip, i))
-                vT = v.add(vT, dvT)
-                vR = v.add(vR, dvR)
+    s, s_p, h, h_p, A, B, D, vT, vR = effector_terms(p, ip, x, omega, w, f, coupled)
+    rigid_vT, rigid_vR = hub.rigid_rhs(s, s_p, h, h_p, omega, v.load3(u, U_TORQUE_B))
+    vT = v.add(vT, rigid_vT)
+    vR = v.add(vR, rigid_vR)
     for k in range(n_thr(ip)):
         throttle = u[U_THROTTLE + k]
         if throttle > 0.0:  # an idle thruster contributes nothing
@@ -184,12 +158,11 @@ def equations_of_motion(p, ip, x, u, xdot, w):
                 q = thruster.flow(p, p_thr(ip, k), throttle)
                 vR = v.add(vR, feed_line_torque(p, ip, x, w, f, k, omega, q))
 
-    r_ddot, omega_dot = hub.solve(A, B, C, D, vT, vR)
+    r_ddot, omega_dot = hub.solve(A, B, D, vT, vR)
 
     # state derivatives: hub, then each effector integrates its own states
-    dcm_BN = mrp_to_dcm(sigma)
     v.store3(xdot, X_R_BN_N, v.load3(x, X_V_BN_N))
-    v.store3(xdot, X_V_BN_N, v.mtv(dcm_BN, r_ddot))
+    v.store3(xdot, X_V_BN_N, mrp_rotate_to_N(sigma, r_ddot))
     v.store3(xdot, X_SIGMA_BN, mrp_rate(sigma, omega))
     v.store3(xdot, X_OMEGA_BN_B, omega_dot)
     for j in range(npd):
@@ -242,8 +215,17 @@ def energy_momentum(p, ip, x, out):
 @jit
 def mass_properties(p, ip, x, out):
     """Fill out[0:13] with m_sc, c_B(3) = r_CB_B and [I_sc,B](9) about point B."""
-    w = np.zeros(work_size(n_pend(ip), n_tank(ip)))
-    m_sc, s, _, i_sc, _ = system_mass_props(p, ip, x, w, n_pend(ip) * W_PEND_SIZE, False)
+    m_sc, s, i_sc = hub.mass_props(p)
+    for j in range(n_pend(ip)):
+        m, sj, ij = pendulum.mass_props(p, p_pend(ip, j), x, x_pend(ip, j))
+        m_sc += m
+        s = v.add(s, sj)
+        i_sc = v.madd(i_sc, ij)
+    for i in range(n_tank(ip)):
+        m, si, ii = tank.mass_props(p, p_tank(ip, i), tank_model(ip, i), x, x_tank(ip, i))
+        m_sc += m
+        s = v.add(s, si)
+        i_sc = v.madd(i_sc, ii)
     out[0] = m_sc
     v.store3(out, 1, v.scale(1.0 / m_sc, s))
     for k in range(9):

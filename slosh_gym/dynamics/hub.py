@@ -1,8 +1,8 @@
-"""Rigid hub: its own mass properties, the system terms of the back-substitution and the
-3x3 solve (memo 000 Eqs. 74-76).
+"""Rigid hub: its own share of the system, the rigid-body right-hand sides and the 3x3
+solves of the back-substitution (memo 000 Eqs. 68-76).
 
-The hub knows nothing about slosh or tanks: it receives the summed mass properties and the
-summed back-substitution contributions of all effectors.
+The hub knows nothing about slosh or tanks: it receives the sums of the effectors' terms
+(``equations.effector_terms``) and solves for (rDDot_BN, omegaDot_BN).
 """
 
 from __future__ import annotations
@@ -21,29 +21,34 @@ def mass_props(p):
 
 
 @jit
-def system_terms(m_sc, s, s_prime, i_sc, i_sc_prime, omega, torque_B):
-    """Terms of the whole spacecraft in Eqs. 68-73 (memo 001 Eqs. 31, 53):
-
-    A = m_sc [I], B = -m_sc [c~], C = m_sc [c~], D = [I_sc,B],
-    vTrans = -2 [w~] (m_sc c)' - [w~][w~] m_sc c,   vRot = L_B - [w~][I_sc,B] w - [I_sc,B]' w.
-
-    (m_sc c)' = m_sc c' + mdot_sc c (memo 001 Eq. 22); the effectors add their own terms."""
-    st = v.tilde(s)
-    A = v.mscale(m_sc, v.EYE33)
-    B = v.mscale(-1.0, st)
-    vT = v.sub(v.scale(-2.0, v.cross(omega, s_prime)), v.cross(omega, v.cross(omega, s)))
-    vR = v.sub(v.sub(torque_B, v.cross(omega, v.mv(i_sc, omega))), v.mv(i_sc_prime, omega))
-    return A, B, st, i_sc, vT, vR
+def system_terms(p, omega):
+    """The hub's own terms, in the order the effectors give theirs: (s, s', h, h', A, B, D,
+    vTrans, vRot) = (m r_BcB, 0, [I_hub,B] w, 0, m [I], -m [r_BcB~], [I_hub,B], 0, 0)."""
+    _, s, i_b = mass_props(p)
+    return (s, v.ZERO3, v.mv(i_b, omega), v.ZERO3,
+            v.mscale(p[P_HUB_MASS], v.EYE33), v.mscale(-1.0, v.tilde(s)), i_b, v.ZERO3, v.ZERO3)
 
 
 @jit
-def solve(A, B, C, D, vT, vR):
+def rigid_rhs(s, s_prime, h, h_prime, omega, torque_B):
+    """The rigid-body parts of Eqs. 72-73 (memo 001 Eqs. 31, 53) from the summed first moment
+    s = m_sc c, its B-frame derivative, h = [I_sc,B] w and h' = [I_sc,B]' w:
+
+    vTrans = -2 [w~] (m_sc c)' - [w~][w~] m_sc c,   vRot = L_B - [w~][I_sc,B] w - [I_sc,B]' w."""
+    vT = v.sub(v.scale(-2.0, v.cross(omega, s_prime)), v.cross(omega, v.cross(omega, s)))
+    vR = v.sub(v.sub(torque_B, v.cross(omega, h)), h_prime)
+    return vT, vR
+
+
+@jit
+def solve(A, B, D, vT, vR):
     """omegaDot = (D - C A^-1 B)^-1 (vRot - C A^-1 vTrans); rDDot = A^-1 (vTrans - B omegaDot)
-    (Eqs. 75, 76)."""
-    a_inv = v.inv(A)
-    ca = v.mm(C, a_inv)
-    omega_dot = v.mv(v.inv(v.msub(D, v.mm(ca, B))), v.sub(vR, v.mv(ca, vT)))
-    r_ddot = v.mv(a_inv, v.sub(vT, v.mv(B, omega_dot)))
+    (Eqs. 75, 76), with C = B^T and A, D symmetric: with M = A^-1 B, C A^-1 = M^T and the
+    Schur complement D - B^T M is symmetric."""
+    a_inv = v.sym_inv(A)
+    M = v.mm(a_inv, B)
+    omega_dot = v.mv(v.sym_inv(v.msub(D, v.sym_mtm(B, M))), v.sub(vR, v.mtv(M, vT)))
+    r_ddot = v.sub(v.mv(a_inv, vT), v.mv(M, omega_dot))
     return r_ddot, omega_dot
 
 

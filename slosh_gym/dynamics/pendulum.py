@@ -43,10 +43,10 @@ from slosh_gym.dynamics.layout import (
     X_PEND_THETADOT,
 )
 
-# per-pendulum scratch: a_phi(3), b_phi(3), c_phi, a_th(3), b_th(3), c_th (Eqs. 52, 58), then the
-# cached kinematics of one evaluation: l, cos th, sin th, e_phi, e_th, r_PcB, l', l''_0
+# per-pendulum scratch: a_phi(3), b_phi(3), c_phi, a_th(3), b_th(3), c_th (Eqs. 52, 58), then r_PcB
+# and l' of the current evaluation (for the feed-line torque)
 W_KIN = 14
-W_PEND_SIZE = 32
+W_PEND_SIZE = 20
 RESET_COS = math.sqrt(0.5)  # reset P0 when |cos(theta)| < sqrt(2)/2 (memo §7, NOTES.md)
 
 
@@ -83,91 +83,79 @@ def kinematics(p, po, x, xo):
 
 
 @jit
-def cache_kinematics(p, po, x, xo, w, wo):
-    """Evaluate ``kinematics`` once per derivative evaluation and keep it in w[wo + W_KIN:]."""
+def cached_motion(w, wo):
+    """(r_PcB, l') of the current evaluation, stored by ``system_terms``."""
+    return v.load3(w, wo + W_KIN), v.load3(w, wo + W_KIN + 3)
+
+
+@jit
+def mass_props(p, po, x, xo):
+    """(m, m r_PcB, [I_B]) of the slosh mass as a point mass (Eqs. 3, 22)."""
+    m = x[xo + X_PEND_MASS]
+    r = kinematics(p, po, x, xo)[5]
+    return m, v.scale(m, r), v.mscale(m, v.tilde_tilde_t(r))
+
+
+@jit
+def system_terms(p, po, x, xo, omega, mdot, w, wo):
+    """Everything the slosh mass adds to the hub's system, in one pass; stores a, b, c of
+    Eqs. 52/58 (and r_PcB, l') in w[wo:].
+
+    Returns (s, s', h, h', A, B, D, vTrans, vRot): its first moment m r about B and the
+    B-frame derivative (m r)' (Eqs. 23-24), [I_B] w and [I_B]' w (Eq. 22 and its derivative,
+    as vectors), its blocks of the mass matrix (C = B^T) and its right-hand sides (Eqs. 72, 73)."""
+    m = x[xo + X_PEND_MASS]
     length, ct, st, e_phi, e_th, r, lp, lpp0 = kinematics(p, po, x, xo)
-    k = wo + W_KIN
-    w[k] = length
-    w[k + 1] = ct
-    w[k + 2] = st
-    v.store3(w, k + 3, e_phi)
-    v.store3(w, k + 6, e_th)
-    v.store3(w, k + 9, r)
-    v.store3(w, k + 12, lp)
-    v.store3(w, k + 15, lpp0)
-
-
-@jit
-def cached_kinematics(w, wo):
-    """The tuple of ``kinematics`` stored by ``cache_kinematics``."""
-    k = wo + W_KIN
-    return (w[k], w[k + 1], w[k + 2], v.load3(w, k + 3), v.load3(w, k + 6), v.load3(w, k + 9),
-            v.load3(w, k + 12), v.load3(w, k + 15))
-
-
-@jit
-def mass_props(x, xo, w, wo, mdot):
-    """(m, m r, (m r)', [I_B], [I_B]') of the slosh mass as a point mass (Eqs. 3, 23, 24)."""
-    m = x[xo + X_PEND_MASS]
-    _, _, _, _, _, r, rp, _ = cached_kinematics(w, wo)
-    s = v.scale(m, r)
-    sp = v.add(v.scale(mdot, r), v.scale(m, rp))
-    rrt = v.tilde_tilde_t(r)
-    # d/dt ([r~][r~]^T) = 2 (r.r') I - r' r^T - r r'^T
-    drrt = v.msub(v.mscale(2.0 * v.dot(r, rp), v.EYE33), v.madd(v.outer(rp, r), v.outer(r, rp)))
-    return m, s, sp, v.mscale(m, rrt), v.madd(v.mscale(mdot, rrt), v.mscale(m, drrt))
-
-
-@jit
-def contributions(p, po, x, xo, omega, mdot, w, wo):
-    """Back-substitution terms (Eqs. 52-61, 68-73); stores a, b, c of Eqs. 52/58 in w[wo:].
-
-    Returns (dA, dB, dC, dD, dvTrans, dvRot) to add to the hub's system."""
-    m = x[xo + X_PEND_MASS]
-    length, ct, st, e_phi, e_th, r, lp, lpp0 = cached_kinematics(w, wo)
     phid = x[xo + X_PEND_PHIDOT]
     # acceleration of the mass at zero rDDot_BN, omegaDot: [w~][w~] r_PcB + 2 [w~] l' (Eq. 35, 47;
     # NOTES.md: the centripetal term of Eqs. 55/61 is [w~][w~] l_j, not [w~] l_j)
-    acc0 = v.add(v.cross(omega, v.cross(omega, r)), v.scale(2.0, v.cross(omega, lp)))
+    w_x_r = v.cross(omega, r)
+    acc0 = v.add(v.cross(omega, w_x_r), v.scale(2.0, v.cross(omega, lp)))
     # damping acceleration F_d / m_j (see the module docstring)
     f_damp = v.scale(-1.0 / p[po + P_PEND_MASS_REF], v.mv(v.load33(p, po + P_PEND_DAMP), lp))
     k_phi = 1.0 / (length * ct * ct)
-    a_phi = v.scale(-k_phi, e_phi)  # Eq. 53
-    b_phi = v.scale(k_phi, v.cross(e_phi, r))  # Eq. 54
     c_phi = k_phi * (  # Eq. 55
         v.dot(e_phi, f_damp) - v.dot(e_phi, acc0) + 2.0 * length * phid * x[xo + X_PEND_THETADOT] * ct * st
     )
     k_th = 1.0 / length
-    a_th = v.scale(-k_th, e_th)  # Eq. 59
-    b_th = v.scale(k_th, v.cross(e_th, r))  # Eq. 60
     c_th = k_th * (v.dot(e_th, f_damp) - v.dot(e_th, acc0) - length * phid * phid * st * ct)  # Eq. 61
-    w[wo + 0], w[wo + 1], w[wo + 2] = a_phi
-    w[wo + 3], w[wo + 4], w[wo + 5] = b_phi
+    v.store3(w, wo, v.scale(-k_phi, e_phi))  # a_phi, Eq. 53
+    v.store3(w, wo + 3, v.scale(k_phi, v.cross(e_phi, r)))  # b_phi, Eq. 54
     w[wo + 6] = c_phi
-    w[wo + 7], w[wo + 8], w[wo + 9] = a_th
-    w[wo + 10], w[wo + 11], w[wo + 12] = b_th
+    v.store3(w, wo + 7, v.scale(-k_th, e_th))  # a_th, Eq. 59
+    v.store3(w, wo + 10, v.scale(k_th, v.cross(e_th, r)))  # b_th, Eq. 60
     w[wo + 13] = c_th
-    # Eqs. 68-71: with the orthonormal triad (lhat, e_phi / cos th, e_th), the sums over the two
-    # coordinates collapse onto the projection P = [I] - lhat lhat^T (derived, not in the memo):
-    #   m l (e_phi a_phi^T + e_th a_th^T) = -m P,   m l (e_phi b_phi^T + e_th b_th^T) = m P [r~],
-    # so dA = -m P, dB = m ([r~] - lhat n^T), dC = dB^T, dD = m (n n^T - [r~][r~]^T), n = lhat x r
+    v.store3(w, wo + W_KIN, r)
+    v.store3(w, wo + W_KIN + 3, lp)
+
+    # the point mass's share of the hub terms: m r, (m r)' and, as vectors, [I_B] w with
+    # [I_B] = m [r~][r~]^T, so [I_B] w = m r x (w x r), and
+    # [I_B]' w = mdot r x (w x r) + m (2 (r.r') w - r' (r.w) - r (r'.w))
+    h = v.scale(m, v.cross(r, w_x_r))
+    hp = v.add(
+        v.scale(mdot, v.cross(r, w_x_r)),
+        v.scale(m, v.sub(v.scale(2.0 * v.dot(r, lp), omega), v.add(v.scale(v.dot(r, omega), lp),
+                                                                     v.scale(v.dot(lp, omega), r)))),
+    )
+    # Mass-matrix blocks (derived, not in the memo): the hub's share of this mass (m [I],
+    # -m [r~], m [r~][r~]^T in Eq. 68's A, B, D) plus Eqs. 68-71's dA, dB, dD. With the
+    # orthonormal triad (lhat, e_phi / cos th, e_th) the sums over the two coordinates collapse
+    # onto P = [I] - lhat lhat^T: dA = -m P, dB = m ([r~] - lhat n^T), dD = m (n n^T - [r~][r~]^T),
+    # n = lhat x r, and the totals are rank one: the rod carries the mass only along lhat.
     lhat = v.scale(1.0 / length, v.sub(r, v.load3(p, po + P_PEND_D)))
     n = v.cross(lhat, r)
-    dA = v.mscale(-m, v.msub(v.EYE33, v.outer(lhat, lhat)))
-    dB = v.mscale(m, v.msub(v.tilde(r), v.outer(lhat, n)))
-    dC = v.transpose(dB)
-    dD = v.mscale(m, v.msub(v.outer(n, n), v.tilde_tilde_t(r)))
-    rt = v.tilde(r)
+    ml = v.scale(m, lhat)
+    A = v.outer(ml, lhat)
+    B = v.mscale(-1.0, v.outer(ml, n))
+    D = v.outer(v.scale(m, n), n)
     # relative acceleration r''_PcB left when rDDot_BN = omegaDot = 0
     rpp0 = v.add(lpp0, v.scale(length, v.add(v.scale(c_phi, e_phi), v.scale(c_th, e_th))))
     # Eq. 72 (plus the depletion term -2 mdot r' of memo 001 Eq. 31)
     dvT = v.scale(-1.0, v.add(v.scale(m, rpp0), v.scale(2.0 * mdot, lp)))
     # Eq. 73 (plus -mdot [r~] r' of memo 001 Eq. 53)
-    dvR = v.scale(
-        -1.0,
-        v.add(v.scale(m, v.add(v.mv(rt, rpp0), v.cross(omega, v.mv(rt, lp)))), v.scale(mdot, v.mv(rt, lp))),
-    )
-    return dA, dB, dC, dD, dvT, dvR
+    r_x_lp = v.cross(r, lp)
+    dvR = v.scale(-1.0, v.add(v.scale(m, v.add(v.cross(r, rpp0), v.cross(omega, r_x_lp))), v.scale(mdot, r_x_lp)))
+    return v.scale(m, r), v.add(v.scale(mdot, r), v.scale(m, lp)), h, hp, A, B, D, dvT, dvR
 
 
 @jit

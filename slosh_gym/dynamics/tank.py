@@ -43,40 +43,50 @@ W_TANK_SIZE = 9  # per-tank scratch: r_FcB, r', r'' of one derivative evaluation
 
 
 @jit
-def mass_props(p, po, model, x, xo, mdot, w, wo):
-    """(m, m r, (m r)', [I_fuel,B], [I_fuel,B]') — Eqs. 18-19, 43, 46. Keeps the propellant
-    CoM motion (r, r', r'') in w[wo:wo + W_TANK_SIZE] for ``contributions`` and the feed line."""
+def mass_props(p, po, model, x, xo):
+    """(m, m r_FcB, [I_fuel,B]) of the propellant — Eqs. 18-19."""
+    m = x[xo + X_TANK_MASS]
+    r, _, _, i_fc, _ = fuel_state(p, po, model, m, 0.0)
+    return m, v.scale(m, r), v.madd(i_fc, v.mscale(m, v.tilde_tilde_t(r)))
+
+
+@jit
+def cached_motion(w, wo):
+    """(r_FcB, r', r'') stored by ``system_terms`` in this evaluation."""
+    return v.load3(w, wo), v.load3(w, wo + 3), v.load3(w, wo + 6)
+
+
+@jit
+def system_terms(p, po, model, x, xo, omega, mdot, w, wo):
+    """Everything the propellant adds to the hub's system; keeps its CoM motion (r, r', r'')
+    in w[wo:wo + W_TANK_SIZE] for the feed-line torque.
+
+    Returns (s, s', h, h', A, B, D, vTrans, vRot): m r and (m r)' (Eqs. 18, 22), [I_fuel,B] w
+    and [I_fuel,B]' w (Eqs. 19, 43, 46), its blocks m [I], -m [r~], [I_fuel,B] of the mass
+    matrix (Eq. 31, 53) and the terms of the moving propellant CoM, -2 mdot r' - m r'' in Eq. 31
+    and -m [r~] r'' - m [w~][r~] r' - mdot [r~] r' in Eq. 53 (zero without flow)."""
     m = x[xo + X_TANK_MASS]
     r, rp, rpp, i_fc, i_fc_p = fuel_state(p, po, model, m, mdot)
     v.store3(w, wo, r)
     v.store3(w, wo + 3, rp)
     v.store3(w, wo + 6, rpp)
-    rrt = v.tilde_tilde_t(r)
-    drrt = v.msub(v.mscale(2.0 * v.dot(r, rp), v.EYE33), v.madd(v.outer(rp, r), v.outer(r, rp)))
-    i_b = v.madd(i_fc, v.mscale(m, rrt))
-    i_b_p = v.madd(i_fc_p, v.madd(v.mscale(mdot, rrt), v.mscale(m, drrt)))
-    return m, v.scale(m, r), v.add(v.scale(mdot, r), v.scale(m, rp)), i_b, i_b_p
-
-
-@jit
-def cached_motion(w, wo):
-    """(r_FcB, r', r'') stored by ``mass_props`` in this evaluation."""
-    return v.load3(w, wo), v.load3(w, wo + 3), v.load3(w, wo + 6)
-
-
-@jit
-def contributions(x, xo, omega, mdot, w, wo):
-    """Terms of the moving propellant CoM in Eq. 31 (-2 mdot r' - m r'') and in Eq. 53
-    (-m [r~] r'' - m [w~][r~] r' - mdot [r~] r'); (dvTrans, dvRot)."""
-    m = x[xo + X_TANK_MASS]
-    r, rp, rpp = cached_motion(w, wo)
-    dvT = v.scale(-1.0, v.add(v.scale(m, rpp), v.scale(2.0 * mdot, rp)))
-    rt = v.tilde(r)
-    dvR = v.scale(
-        -1.0,
-        v.add(v.scale(m, v.add(v.mv(rt, rpp), v.cross(omega, v.mv(rt, rp)))), v.scale(mdot, v.mv(rt, rp))),
+    i_b = v.madd(i_fc, v.mscale(m, v.tilde_tilde_t(r)))
+    w_x_r = v.cross(omega, r)
+    # [I_B]' w with d/dt([r~][r~]^T) w = 2 (r.r') w - r' (r.w) - r (r'.w)
+    hp = v.add(
+        v.add(v.mv(i_fc_p, omega), v.scale(mdot, v.cross(r, w_x_r))),
+        v.scale(m, v.sub(v.scale(2.0 * v.dot(r, rp), omega), v.add(v.scale(v.dot(r, omega), rp),
+                                                                     v.scale(v.dot(rp, omega), r)))),
     )
-    return dvT, dvR
+    s = v.scale(m, r)
+    dvT = v.ZERO3
+    dvR = v.ZERO3
+    if mdot != 0.0:  # r' = r'' = 0 without flow
+        dvT = v.scale(-1.0, v.add(v.scale(m, rpp), v.scale(2.0 * mdot, rp)))
+        r_x_rp = v.cross(r, rp)
+        dvR = v.scale(-1.0, v.add(v.scale(m, v.add(v.cross(r, rpp), v.cross(omega, r_x_rp))), v.scale(mdot, r_x_rp)))
+    return (s, v.add(v.scale(mdot, r), v.scale(m, rp)), v.mv(i_b, omega), hp,
+            v.mscale(m, v.EYE33), v.mscale(-1.0, v.tilde(s)), i_b, dvT, dvR)
 
 
 @jit

@@ -149,18 +149,32 @@ def tilde_tilde_t(a):
 
 
 @jit
-def inv(A):
-    """Inverse of a 3x3 matrix by cofactors."""
-    c00 = A[4] * A[8] - A[5] * A[7]
-    c01 = A[5] * A[6] - A[3] * A[8]
-    c02 = A[3] * A[7] - A[4] * A[6]
-    det = A[0] * c00 + A[1] * c01 + A[2] * c02
-    r = 1.0 / det
-    return (
-        c00 * r, (A[2] * A[7] - A[1] * A[8]) * r, (A[1] * A[5] - A[2] * A[4]) * r,
-        c01 * r, (A[0] * A[8] - A[2] * A[6]) * r, (A[2] * A[3] - A[0] * A[5]) * r,
-        c02 * r, (A[1] * A[6] - A[0] * A[7]) * r, (A[0] * A[4] - A[1] * A[3]) * r,
-    )
+def sym_inv(A):
+    """Inverse of a symmetric 3x3 matrix by cofactors (reads the upper triangle only)."""
+    a, b, c, d, e, f = A[0], A[1], A[2], A[4], A[5], A[8]
+    c00 = d * f - e * e
+    c01 = c * e - b * f
+    c02 = b * e - c * d
+    r = 1.0 / (a * c00 + b * c01 + c * c02)
+    i00 = c00 * r
+    i01 = c01 * r
+    i02 = c02 * r
+    i11 = (a * f - c * c) * r
+    i12 = (b * c - a * e) * r
+    i22 = (a * d - b * b) * r
+    return (i00, i01, i02, i01, i11, i12, i02, i12, i22)
+
+
+@jit
+def sym_mtm(A, B):
+    """[A]^T [B] when the product is known to be symmetric (upper triangle computed, mirrored)."""
+    m00 = A[0] * B[0] + A[3] * B[3] + A[6] * B[6]
+    m01 = A[0] * B[1] + A[3] * B[4] + A[6] * B[7]
+    m02 = A[0] * B[2] + A[3] * B[5] + A[6] * B[8]
+    m11 = A[1] * B[1] + A[4] * B[4] + A[7] * B[7]
+    m12 = A[1] * B[2] + A[4] * B[5] + A[7] * B[8]
+    m22 = A[2] * B[2] + A[5] * B[5] + A[8] * B[8]
+    return (m00, m01, m02, m01, m11, m12, m02, m12, m22)
 
 
 @jit
