@@ -60,7 +60,8 @@ def build_arrays(cfg: SpacecraftConfig) -> tuple[np.ndarray, np.ndarray, np.ndar
         x[xo + L.X_PEND_PHIDOT] = pc.phi_dot
         x[xo + L.X_PEND_THETADOT] = pc.theta_dot
         x[xo + L.X_PEND_MASS] = pc.mass
-        x[xo + L.X_PEND_P0:xo + L.X_PEND_P0 + 9] = frame.ravel()
+        fo = L.x_frame(ip, j)
+        x[fo:fo + L.X_FRAME_SIZE] = frame.ravel()
 
     for i, tc in enumerate(cfg.tanks):
         model = TANK_MODEL_NAMES.index(tc.model)
@@ -193,12 +194,12 @@ class Spacecraft:
     def pendulum_states(self) -> np.ndarray:
         """(N, 5): phi, theta [rad], phiDot, thetaDot [rad/s], mass [kg]."""
         blocks = self.x[L.X_HUB_SIZE:L.X_HUB_SIZE + self.n_pendulums * L.X_PEND_SIZE]
-        return blocks.reshape(self.n_pendulums, L.X_PEND_SIZE)[:, :5].copy()
+        return blocks.reshape(self.n_pendulums, L.X_PEND_SIZE).copy()
 
     def pendulum_frames(self) -> np.ndarray:
         """(N, 3, 3): current P0 frames, rows pHat_01..03 in B (re-based by frame resets)."""
-        blocks = self.x[L.X_HUB_SIZE:L.X_HUB_SIZE + self.n_pendulums * L.X_PEND_SIZE]
-        return blocks.reshape(self.n_pendulums, L.X_PEND_SIZE)[:, L.X_PEND_P0:].reshape(-1, 3, 3).copy()
+        fo = L.n_integrated(self.ip)
+        return self.x[fo:fo + self.n_pendulums * L.X_FRAME_SIZE].reshape(-1, 3, 3).copy()
 
     def slosh_positions(self) -> tuple[np.ndarray, np.ndarray]:
         """(l_j, l'_j): each slosh mass's position relative to its hinge and its body-frame

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from slosh_gym.dynamics.attitude import mrp_to_dcm
+from slosh_gym.dynamics import layout as L
+from slosh_gym.dynamics.attitude import mrp_rotate_to_N, mrp_to_dcm
 from slosh_gym.spacecraft import Spacecraft
 from tests.reference_dynamics import reference_accelerations
 
@@ -62,7 +63,7 @@ def test_back_substitution_matches_direct_mass_matrix_solve(seed: int, n_pend: i
     dcm_BN = np.array(mrp_to_dcm(tuple(sc.sigma_BN))).reshape(3, 3)
     z = np.concatenate([dcm_BN @ xdot[3:6], xdot[9:12]])
     for j in range(n_pend):
-        o = 12 + 14 * j
+        o = L.X_HUB_SIZE + L.X_PEND_SIZE * j
         z = np.append(z, xdot[o + 2:o + 4])
     scale = np.abs(z_ref).max()
     np.testing.assert_allclose(z, z_ref, rtol=0, atol=1e-12 * scale)
@@ -74,3 +75,13 @@ def test_mrp_to_dcm_is_the_passive_attitude_matrix() -> None:
     dcm = np.array(mrp_to_dcm(tuple(sigma))).reshape(3, 3)
     np.testing.assert_allclose(dcm @ np.array([1.0, 0.0, 0.0]), [0.0, -1.0, 0.0], atol=1e-15)
     np.testing.assert_allclose(dcm @ dcm.T, np.eye(3), atol=1e-15)
+
+
+def test_mrp_rotate_to_N_is_the_transposed_dcm() -> None:
+    """The DCM-free rotation used for rDDot_BN_N equals [BN]^T, also beyond |sigma| = 1."""
+    rng = np.random.default_rng(7)
+    for _ in range(50):
+        sigma = tuple(rng.normal(size=3) * rng.uniform(0.01, 1.5))
+        a = rng.normal(size=3)
+        dcm = np.array(mrp_to_dcm(sigma)).reshape(3, 3)
+        np.testing.assert_allclose(mrp_rotate_to_N(sigma, tuple(a)), dcm.T @ a, rtol=0, atol=4e-15 * np.abs(a).max())

@@ -31,6 +31,7 @@ from slosh_gym.dynamics.layout import (
     pend_tank,
     tank_model,
     thr_tank,
+    x_frame,
     x_pend,
     x_tank,
 )
@@ -95,7 +96,8 @@ def effector_terms(p, ip, x, omega, w, f, coupled):
     for j in range(n_pend(ip)):
         xo = x_pend(ip, j)
         mdot = share_rate(w, f, nt, pend_tank(ip, j), x[xo + X_PEND_MASS]) if coupled else 0.0
-        terms = add_terms(terms, pendulum.system_terms(p, p_pend(ip, j), x, xo, omega, mdot, w, j * W_PEND_SIZE))
+        terms = add_terms(terms, pendulum.system_terms(p, p_pend(ip, j), x, xo, x_frame(ip, j), omega, mdot, w,
+                                                          j * W_PEND_SIZE))
     for i in range(nt):
         xo = x_tank(ip, i)
         mdot = share_rate(w, f, nt, i, x[xo + X_TANK_MASS]) if coupled else 0.0
@@ -186,7 +188,7 @@ def energy_momentum(p, ip, x, out):
     omega = v.load3(x, X_OMEGA_BN_B)
     m_sc, s, q, h_b, two_t = hub.momentum_terms(p, omega)
     for j in range(n_pend(ip)):
-        m, sj, qj, hj, tj = pendulum.momentum_terms(p, p_pend(ip, j), x, x_pend(ip, j), omega)
+        m, sj, qj, hj, tj = pendulum.momentum_terms(p, p_pend(ip, j), x, x_pend(ip, j), x_frame(ip, j), omega)
         m_sc += m
         s = v.add(s, sj)
         q = v.add(q, qj)
@@ -217,7 +219,7 @@ def mass_properties(p, ip, x, out):
     """Fill out[0:13] with m_sc, c_B(3) = r_CB_B and [I_sc,B](9) about point B."""
     m_sc, s, i_sc = hub.mass_props(p)
     for j in range(n_pend(ip)):
-        m, sj, ij = pendulum.mass_props(p, p_pend(ip, j), x, x_pend(ip, j))
+        m, sj, ij = pendulum.mass_props(p, p_pend(ip, j), x, x_pend(ip, j), x_frame(ip, j))
         m_sc += m
         s = v.add(s, sj)
         i_sc = v.madd(i_sc, ij)

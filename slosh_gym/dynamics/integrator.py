@@ -14,8 +14,6 @@ thrust stops from the next step on.
 
 from __future__ import annotations
 
-import math
-
 import numba as nb
 import numpy as np
 
@@ -28,18 +26,21 @@ from slosh_gym.dynamics.layout import (
     X_PEND_MASS,
     X_SIGMA_BN,
     X_TANK_MASS,
+    n_integrated,
     n_pend,
     n_tank,
     n_thr,
     p_pend,
     pend_tank,
     thr_tank,
+    x_frame,
     x_pend,
     x_tank,
 )
 
 OK = 0
 NON_FINITE = 1  # the state stopped being finite; the call stops at the last finite step
+MAX_FLOAT = 1.7976931348623157e308
 
 
 
@@ -76,16 +77,17 @@ def post_step(p, ip, x, w):
         i = pend_tank(ip, j)
         if i >= 0 and w[f + 2 * nt + i] > 0.0:
             x[xo + X_PEND_MASS] = 0.0
-        pendulum.reset_frame(p, p_pend(ip, j), x, xo)
+        pendulum.reset_frame(p, p_pend(ip, j), x, xo, x_frame(ip, j))
     mrp_shadow_if_needed(x, X_SIGMA_BN)
 
 
 @inline
-def all_finite(x):
-    for k in range(x.shape[0]):
-        if not math.isfinite(x[k]):
-            return False
-    return True
+def all_finite(x, n):
+    """True when x[:n] holds no NaN or infinity (one vectorisable pass, no early exit)."""
+    ok = True
+    for k in range(n):
+        ok &= abs(x[k]) <= MAX_FLOAT
+    return ok
 
 
 @jit
@@ -100,8 +102,11 @@ def rk4_run(p, ip, x, u, dt, n_steps, s):
     """Advance x in place by n_steps RK4 steps of dt with inputs u held, over caller-owned
     scratch s (length ``scratch_size``; no allocation); returns a status.
 
-    On NON_FINITE, x holds the last finite state (the failing step is discarded)."""
+    Only x[:n_integrated] is integrated; the pendulum frames after it are carried into the
+    stage state and changed by the resets alone. On NON_FINITE, x holds the last finite state
+    (the failing step is discarded)."""
     nx = x.shape[0]
+    ni = n_integrated(ip)
     nu = u.shape[0]
     k1 = s[0:nx]
     k2 = s[nx:2 * nx]
@@ -113,22 +118,24 @@ def rk4_run(p, ip, x, u, dt, n_steps, s):
     h2 = 0.5 * dt
     h6 = dt / 6.0
     for _ in range(n_steps):
+        for k in range(ni, nx):
+            xt[k] = x[k]
         limit_throttle_to_propellant(p, ip, x, u, u_eff, dt, w)
         equations_of_motion(p, ip, x, u_eff, k1, w)
-        for k in range(nx):
+        for k in range(ni):
             xt[k] = x[k] + h2 * k1[k]
         equations_of_motion(p, ip, xt, u_eff, k2, w)
-        for k in range(nx):
+        for k in range(ni):
             xt[k] = x[k] + h2 * k2[k]
         equations_of_motion(p, ip, xt, u_eff, k3, w)
-        for k in range(nx):
+        for k in range(ni):
             xt[k] = x[k] + dt * k3[k]
         equations_of_motion(p, ip, xt, u_eff, k4, w)
-        for k in range(nx):
+        for k in range(ni):
             xt[k] = x[k] + h6 * (k1[k] + 2.0 * (k2[k] + k3[k]) + k4[k])
-        if not all_finite(xt):
+        if not all_finite(xt, ni):
             return NON_FINITE
-        for k in range(nx):
+        for k in range(ni):
             x[k] = xt[k]
         post_step(p, ip, x, w)
     return OK

@@ -2,13 +2,16 @@
 
 ``error_model="numpy"``: division by zero gives inf/nan instead of raising, which removes a
 branch from every division in the hot path (non-finite states are caught after each step).
+``fastmath={"contract"}``: multiply-adds may be fused (one rounding instead of two, shorter
+dependency chains; about 5 % faster per RK4 step here). No other fast-math licence is taken:
+no reassociation, NaN and infinity keep their IEEE meaning.
 """
 
 from __future__ import annotations
 
 import numba as nb
 
-OPTIONS = {"cache": True, "error_model": "numpy"}
+OPTIONS = {"cache": True, "error_model": "numpy", "fastmath": {"contract"}}
 
 jit = nb.njit(**OPTIONS)
 # allocation-free kernels: without the runtime's reference counting (numba issue #2345:

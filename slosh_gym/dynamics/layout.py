@@ -56,17 +56,20 @@ X_V_BN_N = 3
 X_SIGMA_BN = 6
 X_OMEGA_BN_B = 9
 X_HUB_SIZE = 12
-# pendulum: phi, theta, phiDot, thetaDot, mass, pHat_01(3), pHat_02(3), pHat_03(3) (in B)
+# pendulum: phi, theta, phiDot, thetaDot, mass
 X_PEND_PHI = 0
 X_PEND_THETA = 1
 X_PEND_PHIDOT = 2
 X_PEND_THETADOT = 3
 X_PEND_MASS = 4
-X_PEND_P0 = 5  # rows of [P0 B]: pHat_01, pHat_02, pHat_03 in B; reset after full steps only
-X_PEND_SIZE = 14
+X_PEND_SIZE = 5
 # tank: propellant mass not held by slosh masses
 X_TANK_MASS = 0
 X_TANK_SIZE = 1
+# after the integrated states, one pendulum frame per pendulum: the rows of [P0 B] (pHat_01,
+# pHat_02, pHat_03 in B). They are state (the frame resets re-base them after full steps) but
+# have no derivative, so the integrator carries them without integrating them.
+X_FRAME_SIZE = 9
 
 # --- u: inputs held over one call -------------------------------------------------------------
 U_TORQUE_B = 0  # external torque L_B about B (3)
@@ -130,9 +133,20 @@ def x_tank(ip, i):
     return X_HUB_SIZE + ip[IP_N_PEND] * X_PEND_SIZE + i * X_TANK_SIZE
 
 
+@jit
+def n_integrated(ip):
+    """Number of integrated states: x[:n_integrated] (the pendulum frames follow)."""
+    return X_HUB_SIZE + ip[IP_N_PEND] * X_PEND_SIZE + ip[IP_N_TANK] * X_TANK_SIZE
+
+
+@jit
+def x_frame(ip, j):
+    return n_integrated(ip) + j * X_FRAME_SIZE
+
+
 def sizes(n_pendulums: int, n_tanks: int, n_thrusters: int) -> tuple[int, int, int, int]:
     """Lengths of (ip, p, x, u) for the given effector counts."""
     n_ip = IP_HEADER + n_pendulums + n_tanks + n_thrusters
     n_p = P_HUB_SIZE + n_pendulums * P_PEND_SIZE + n_tanks * P_TANK_SIZE + n_thrusters * P_THR_SIZE
-    n_x = X_HUB_SIZE + n_pendulums * X_PEND_SIZE + n_tanks * X_TANK_SIZE
+    n_x = X_HUB_SIZE + n_pendulums * (X_PEND_SIZE + X_FRAME_SIZE) + n_tanks * X_TANK_SIZE
     return n_ip, n_p, n_x, U_THROTTLE + n_thrusters

@@ -36,7 +36,6 @@ from slosh_gym.dynamics.layout import (
     P_PEND_L,
     P_PEND_MASS_REF,
     X_PEND_MASS,
-    X_PEND_P0,
     X_PEND_PHI,
     X_PEND_PHIDOT,
     X_PEND_THETA,
@@ -51,7 +50,7 @@ RESET_COS = math.sqrt(0.5)  # reset P0 when |cos(theta)| < sqrt(2)/2 (memo §7, 
 
 
 @jit
-def kinematics(p, po, x, xo):
+def kinematics(p, po, x, xo, fo):
     """Rod geometry in B: (l, cos th, sin th, e_phi, e_th, r_PcB, l', l'' at zero angular
     accelerations), Eqs. 6-8 / 36-38."""
     length = p[po + P_PEND_L]
@@ -59,9 +58,9 @@ def kinematics(p, po, x, xo):
     th = x[xo + X_PEND_THETA]
     phid = x[xo + X_PEND_PHIDOT]
     thd = x[xo + X_PEND_THETADOT]
-    p1 = v.load3(x, xo + X_PEND_P0)
-    p2 = v.load3(x, xo + X_PEND_P0 + 3)
-    p3 = v.load3(x, xo + X_PEND_P0 + 6)
+    p1 = v.load3(x, fo)
+    p2 = v.load3(x, fo + 3)
+    p3 = v.load3(x, fo + 6)
     cf = math.cos(phi)
     sf = math.sin(phi)
     ct = math.cos(th)
@@ -89,15 +88,15 @@ def cached_motion(w, wo):
 
 
 @jit
-def mass_props(p, po, x, xo):
+def mass_props(p, po, x, xo, fo):
     """(m, m r_PcB, [I_B]) of the slosh mass as a point mass (Eqs. 3, 22)."""
     m = x[xo + X_PEND_MASS]
-    r = kinematics(p, po, x, xo)[5]
+    r = kinematics(p, po, x, xo, fo)[5]
     return m, v.scale(m, r), v.mscale(m, v.tilde_tilde_t(r))
 
 
 @jit
-def system_terms(p, po, x, xo, omega, mdot, w, wo):
+def system_terms(p, po, x, xo, fo, omega, mdot, w, wo):
     """Everything the slosh mass adds to the hub's system, in one pass; stores a, b, c of
     Eqs. 52/58 (and r_PcB, l') in w[wo:].
 
@@ -105,7 +104,7 @@ def system_terms(p, po, x, xo, omega, mdot, w, wo):
     B-frame derivative (m r)' (Eqs. 23-24), [I_B] w and [I_B]' w (Eq. 22 and its derivative,
     as vectors), its blocks of the mass matrix (C = B^T) and its right-hand sides (Eqs. 72, 73)."""
     m = x[xo + X_PEND_MASS]
-    length, ct, st, e_phi, e_th, r, lp, lpp0 = kinematics(p, po, x, xo)
+    length, ct, st, e_phi, e_th, r, lp, lpp0 = kinematics(p, po, x, xo, fo)
     phid = x[xo + X_PEND_PHIDOT]
     # acceleration of the mass at zero rDDot_BN, omegaDot: [w~][w~] r_PcB + 2 [w~] l' (Eq. 35, 47;
     # NOTES.md: the centripetal term of Eqs. 55/61 is [w~][w~] l_j, not [w~] l_j)
@@ -170,21 +169,19 @@ def derivatives(x, xo, w, wo, rDDot_BN_B, omegaDot_BN_B, mdot, xdot):
         v.dot(v.load3(w, wo + 7), rDDot_BN_B) + v.dot(v.load3(w, wo + 10), omegaDot_BN_B) + w[wo + 13]
     )
     xdot[xo + X_PEND_MASS] = mdot
-    for k in range(9):
-        xdot[xo + X_PEND_P0 + k] = 0.0
 
 
 @jit
-def momentum_terms(p, po, x, xo, omega):
+def momentum_terms(p, po, x, xo, fo, omega):
     """(m, m r, m r', H about B, 2 T) of the slosh mass for Eqs. 83 and 87."""
     m = x[xo + X_PEND_MASS]
-    _, _, _, _, _, r, rp, _ = kinematics(p, po, x, xo)
+    _, _, _, _, _, r, rp, _ = kinematics(p, po, x, xo, fo)
     rdot = v.add(rp, v.cross(omega, r))
     return m, v.scale(m, r), v.scale(m, rp), v.scale(m, v.cross(r, rdot)), m * v.dot(rdot, rdot)
 
 
 @jit
-def reset_frame(p, po, x, xo):
+def reset_frame(p, po, x, xo, fo):
     """Re-base P0 on the rod when |cos(theta)| < sqrt(2)/2 (memo §7, Eqs. 88-89).
 
     The new frame is the old one turned by phi about p3 and theta about p2', so its first
@@ -192,18 +189,18 @@ def reset_frame(p, po, x, xo):
     which (with l_j) is continuous across the reset. Returns True when a reset happened."""
     if abs(math.cos(x[xo + X_PEND_THETA])) >= RESET_COS:
         return False
-    length, ct, st, e_phi, e_th, r, lp, _ = kinematics(p, po, x, xo)
+    length, ct, st, e_phi, e_th, r, lp, _ = kinematics(p, po, x, xo, fo)
     cf = math.cos(x[xo + X_PEND_PHI])
     sf = math.sin(x[xo + X_PEND_PHI])
-    p1 = v.load3(x, xo + X_PEND_P0)
-    p2 = v.load3(x, xo + X_PEND_P0 + 3)
-    p3 = v.load3(x, xo + X_PEND_P0 + 6)
+    p1 = v.load3(x, fo)
+    p2 = v.load3(x, fo + 3)
+    p3 = v.load3(x, fo + 6)
     n1 = v.add(v.scale(cf * ct, p1), v.add(v.scale(sf * ct, p2), v.scale(-st, p3)))
     n2 = v.add(v.scale(-sf, p1), v.scale(cf, p2))
     n3 = v.cross(n1, n2)
-    v.store3(x, xo + X_PEND_P0, n1)
-    v.store3(x, xo + X_PEND_P0 + 3, n2)
-    v.store3(x, xo + X_PEND_P0 + 6, n3)
+    v.store3(x, fo, n1)
+    v.store3(x, fo + 3, n2)
+    v.store3(x, fo + 6, n3)
     x[xo + X_PEND_PHI] = 0.0
     x[xo + X_PEND_THETA] = 0.0
     # at phi = theta = 0: l' = l (phiDot p2 - thetaDot p3)  (Eqs. 88, 89)

@@ -30,9 +30,12 @@ def axisymmetric(k3, i_perp, i_axial):
 
 @jit
 def fuel_state(p, po, model, m, mdot):
-    """(r_FcB_B, r', r'', [I_fuel,Fc]_B, [I_fuel,Fc]'_B) of the propellant."""
+    """(r_FcB_B, r', r'', [I_fuel,Fc]_B, [I_fuel,Fc]'_B) of the propellant.
+
+    An RK4 stage of the step that empties a tank can undershoot m = 0 by rounding (a fused
+    multiply-add keeps the residual of m + h mdot); such a stage has the empty tank's geometry."""
     z, zd, zdd, ip_, ia, ipd, iad = fuel_properties(
-        model, p[po + P_TANK_RADIUS], p[po + P_TANK_LENGTH], p[po + P_TANK_RHO], m, mdot, 0.0
+        model, p[po + P_TANK_RADIUS], p[po + P_TANK_LENGTH], p[po + P_TANK_RHO], max(m, 0.0), mdot, 0.0
     )
     k3 = v.load3(p, po + P_TANK_K3)
     r = v.axpy(z, k3, v.load3(p, po + P_TANK_R_TB))

@@ -48,6 +48,7 @@ from slosh_gym.dynamics.layout import (
     p_tank,
     p_thr,
     thr_tank,
+    x_frame,
     x_pend,
 )
 
@@ -198,7 +199,7 @@ def com_velocity(p, ip, x):
 def apply_action(action, a, u, ep, agent_thr, ki):
     """a = clip(action, -1, 1); torques a_i * max_i and throttles (a_k + 1) / 2 into u; one
     more step in ep. Returns False, writing nothing, when the action is not finite."""
-    if not all_finite(action):
+    if not all_finite(action, action.shape[0]):
         return False
     for k in range(action.shape[0]):
         a[k] = clip(action[k], -1.0, 1.0)
@@ -252,7 +253,7 @@ def evaluate(p, ip, x, u, ep, a, kp, ki, agent_thr, rest, obs, out):
     # slosh: rod direction from its rest axis; optionally rod direction and rate observed
     for j in range(npd):
         po = p_pend(ip, j)
-        length, _, _, _, _, r, lp, _ = pendulum.kinematics(p, po, x, x_pend(ip, j))
+        length, _, _, _, _, r, lp, _ = pendulum.kinematics(p, po, x, x_pend(ip, j), x_frame(ip, j))
         lhat = v.scale(1.0 / length, v.sub(r, v.load3(p, po + P_PEND_D)))
         out[OUT_SLOSH + j] = RAD2DEG * angle_between(lhat, v.load3(rest, 3 * j))
         if ki[KI_OBS_SLOSH] == 1:
@@ -313,7 +314,7 @@ def apply_action_batch(actions, A, U, EP, agent_thr, ki):
     """apply_action for every row; returns -1, or the first row that is not finite (then
     nothing is written)."""
     for e in range(actions.shape[0]):
-        if not all_finite(actions[e]):
+        if not all_finite(actions[e], actions.shape[1]):
             return e
     for e in range(actions.shape[0]):
         apply_action(actions[e], A[e], U[e], EP[e], agent_thr, ki)

@@ -43,7 +43,7 @@ def scene(model: TaskModel, p: np.ndarray, x: np.ndarray, ep: np.ndarray, obs: n
     for j in range(model.n_pend):
         po = L.p_pend(model.ip, j)
         hinges[j] = p[po + L.P_PEND_D:po + L.P_PEND_D + 3]
-        masses[j] = pendulum.kinematics(p, po, x, L.x_pend(model.ip, j))[5]  # r_PcB: the mass
+        masses[j] = pendulum.kinematics(p, po, x, L.x_pend(model.ip, j), L.x_frame(model.ip, j))[5]  # r_PcB: the mass
     box = hub_box(model)
     drawn: dict[str, Any] = {
         "title": f"{model.env_id}   t = {time:.1f} s",
