@@ -82,3 +82,26 @@ def test_slosh_position_and_velocity_are_continuous_across_a_reset() -> None:
     # one 1e-4 s step apart: continuous to first order, no jump of the re-based angles
     assert np.abs(pos1 - pos0).max() < 1e-3 * 0.4
     assert np.abs(vel1 - vel0).max() < 1e-2
+
+
+def test_frames_stay_orthonormal_through_hundreds_of_resets() -> None:
+    """The memo case for 600 s at dt = 1e-3 re-bases each frame hundreds of times; the frames
+    stay orthonormal to rounding (they are rebuilt from the old ones at every reset, which
+    without re-orthonormalisation lost ~1e-9 per 120 s and blew up near 250 s) and energy
+    and momentum are still conserved."""
+    sc = Spacecraft("memo_test_case")
+    e0 = sc.energy_momentum()
+    frames = sc.pendulum_frames()
+    resets = 0
+    for _ in range(600):
+        sc.step(1e-3, 1000)
+        new = sc.pendulum_frames()
+        resets += int(np.abs(new - frames).max() > 0.0)
+        frames = new
+    for f in frames:
+        np.testing.assert_allclose(f @ f.T, np.eye(3), rtol=0, atol=1e-15)
+        assert np.linalg.det(f) == pytest.approx(1.0, abs=1e-15)
+    assert resets >= 100, f"only {resets} seconds with a reset"
+    drift = relative_drift(e0, sc.energy_momentum())
+    for key in QUANTITIES:
+        assert drift[key] <= 1e-10, f"{key} drifted {drift[key]:.2e} over 600 s"

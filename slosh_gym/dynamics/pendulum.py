@@ -181,12 +181,21 @@ def momentum_terms(p, po, x, xo, fo, omega):
 
 
 @jit
+def unit(a):
+    return v.scale(1.0 / math.sqrt(v.norm2(a)), a)
+
+
+@jit
 def reset_frame(p, po, x, xo, fo):
     """Re-base P0 on the rod when |cos(theta)| < sqrt(2)/2 (memo §7, Eqs. 88-89).
 
     The new frame is the old one turned by phi about p3 and theta about p2', so its first
     axis lies along l_j; phi = theta = 0 afterwards and the rates are recomputed from l'_j,
-    which (with l_j) is continuous across the reset. Returns True when a reset happened."""
+    which (with l_j) is continuous across the reset. The new axes are re-orthonormalised
+    (Gram-Schmidt): built from the old ones alone, each reset would add the old frame's
+    rounding to the new one's, and over hundreds of resets the frame would drift away from
+    orthonormal (observed: 1e-9 after 120 s of the memo case). Returns True when a reset
+    happened."""
     if abs(math.cos(x[xo + X_PEND_THETA])) >= RESET_COS:
         return False
     length, ct, st, e_phi, e_th, r, lp, _ = kinematics(p, po, x, xo, fo)
@@ -195,8 +204,9 @@ def reset_frame(p, po, x, xo, fo):
     p1 = v.load3(x, fo)
     p2 = v.load3(x, fo + 3)
     p3 = v.load3(x, fo + 6)
-    n1 = v.add(v.scale(cf * ct, p1), v.add(v.scale(sf * ct, p2), v.scale(-st, p3)))
+    n1 = unit(v.add(v.scale(cf * ct, p1), v.add(v.scale(sf * ct, p2), v.scale(-st, p3))))
     n2 = v.add(v.scale(-sf, p1), v.scale(cf, p2))
+    n2 = unit(v.sub(n2, v.scale(v.dot(n2, n1), n1)))
     n3 = v.cross(n1, n2)
     v.store3(x, fo, n1)
     v.store3(x, fo + 3, n2)
