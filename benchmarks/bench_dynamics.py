@@ -35,8 +35,14 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from slosh_gym.config import load_spacecraft_config, to_dict  # noqa: E402
-from slosh_gym.dynamics.integrator import rk4_advance_batch, rk4_run  # noqa: E402
+from slosh_gym.dynamics.integrator import OK, rk4_advance_batch, rk4_run  # noqa: E402
 from slosh_gym.spacecraft import Spacecraft  # noqa: E402
+
+
+def check_ok(status: np.ndarray) -> None:
+    """A run that stopped early (non-finite state) would report steps it never took."""
+    if np.any(status != OK):
+        raise RuntimeError("a benchmarked run stopped on a non-finite state; its timing is meaningless")
 
 
 def ns_per_step(cfg, dt: float, n: int, repeats: int) -> tuple[float, float]:
@@ -47,7 +53,8 @@ def ns_per_step(cfg, dt: float, n: int, repeats: int) -> tuple[float, float]:
     for _ in range(repeats):
         x = sc.x0.copy()
         t, c = time.perf_counter(), time.thread_time()
-        rk4_run(sc.p, sc.ip, x, sc.u, dt, n, sc.scratch)
+        status = rk4_run(sc.p, sc.ip, x, sc.u, dt, n, sc.scratch)
+        check_ok(np.array([status]))
         wall = min(wall, (time.perf_counter() - t) / n)
         cpu = min(cpu, (time.thread_time() - c) / n)
     return wall * 1e9, cpu * 1e9
@@ -67,6 +74,7 @@ def batch_rate(cfg, n_env: int, dt: float, steps: int, repeats: int) -> tuple[fl
         X[:] = sc.x0
         t, c = time.perf_counter(), time.process_time()
         rk4_advance_batch(P, sc.ip, X, U, dt, steps, status, S)
+        check_ok(status)
         wall = min(wall, time.perf_counter() - t)
         cpu = min(cpu, time.process_time() - c)
     return n_env * steps / wall, cpu / (n_env * steps) * 1e9
