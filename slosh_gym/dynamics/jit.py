@@ -3,7 +3,7 @@
 ``error_model="numpy"``: division by zero gives inf/nan instead of raising, which removes a
 branch from every division in the hot path (non-finite states are caught after each step).
 ``fastmath={"contract"}``: multiply-adds may be fused (one rounding instead of two, shorter
-dependency chains; about 5 % faster per RK4 step here). No other fast-math licence is taken:
+dependency chains; 4-8 % faster per RK4 step here). No other fast-math licence is taken:
 no reassociation, NaN and infinity keep their IEEE meaning.
 """
 

@@ -4,7 +4,8 @@ A spacecraft is three flat arrays that the compiled core reads directly:
 
 * ``ip`` (int64): structure — counts, flags and the index maps between effectors;
 * ``p`` (float64): constant parameters, effector by effector;
-* ``x`` (float64): the state vector, effector by effector.
+* ``x`` (float64): the state vector, effector by effector, then the pendulum frames (carried,
+  not integrated: see ``n_integrated``).
 
 Everything is SI; vectors are body-frame (B) components unless their name says ``_N``.
 The offsets below are the only place that knows the layout.

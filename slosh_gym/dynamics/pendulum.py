@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 
+from slosh_gym.dynamics import moving_mass
 from slosh_gym.dynamics import vec3 as v
 from slosh_gym.dynamics.jit import inline as jit
 from slosh_gym.dynamics.layout import (
@@ -108,8 +109,7 @@ def system_terms(p, po, x, xo, fo, omega, mdot, w, wo):
     phid = x[xo + X_PEND_PHIDOT]
     # acceleration of the mass at zero rDDot_BN, omegaDot: [w~][w~] r_PcB + 2 [w~] l' (Eq. 35, 47;
     # NOTES.md: the centripetal term of Eqs. 55/61 is [w~][w~] l_j, not [w~] l_j)
-    w_x_r = v.cross(omega, r)
-    acc0 = v.add(v.cross(omega, w_x_r), v.scale(2.0, v.cross(omega, lp)))
+    acc0 = v.add(v.cross(omega, v.cross(omega, r)), v.scale(2.0, v.cross(omega, lp)))
     # damping acceleration F_d / m_j (see the module docstring)
     f_damp = v.scale(-1.0 / p[po + P_PEND_MASS_REF], v.mv(v.load33(p, po + P_PEND_DAMP), lp))
     k_phi = 1.0 / (length * ct * ct)
@@ -127,15 +127,7 @@ def system_terms(p, po, x, xo, fo, omega, mdot, w, wo):
     v.store3(w, wo + W_KIN, r)
     v.store3(w, wo + W_KIN + 3, lp)
 
-    # the point mass's share of the hub terms: m r, (m r)' and, as vectors, [I_B] w with
-    # [I_B] = m [r~][r~]^T, so [I_B] w = m r x (w x r), and
-    # [I_B]' w = mdot r x (w x r) + m (2 (r.r') w - r' (r.w) - r (r'.w))
-    h = v.scale(m, v.cross(r, w_x_r))
-    hp = v.add(
-        v.scale(mdot, v.cross(r, w_x_r)),
-        v.scale(m, v.sub(v.scale(2.0 * v.dot(r, lp), omega), v.add(v.scale(v.dot(r, omega), lp),
-                                                                     v.scale(v.dot(lp, omega), r)))),
-    )
+    s, sp, h, hp = moving_mass.hub_terms(m, mdot, r, lp, omega)
     # Mass-matrix blocks (derived, not in the memo): the hub's share of this mass (m [I],
     # -m [r~], m [r~][r~]^T in Eq. 68's A, B, D) plus Eqs. 68-71's dA, dB, dD. With the
     # orthonormal triad (lhat, e_phi / cos th, e_th) the sums over the two coordinates collapse
@@ -147,14 +139,10 @@ def system_terms(p, po, x, xo, fo, omega, mdot, w, wo):
     A = v.outer(ml, lhat)
     B = v.mscale(-1.0, v.outer(ml, n))
     D = v.outer(v.scale(m, n), n)
-    # relative acceleration r''_PcB left when rDDot_BN = omegaDot = 0
+    # relative acceleration r''_PcB left when rDDot_BN = omegaDot = 0 (Eqs. 72, 73)
     rpp0 = v.add(lpp0, v.scale(length, v.add(v.scale(c_phi, e_phi), v.scale(c_th, e_th))))
-    # Eq. 72 (plus the depletion term -2 mdot r' of memo 001 Eq. 31)
-    dvT = v.scale(-1.0, v.add(v.scale(m, rpp0), v.scale(2.0 * mdot, lp)))
-    # Eq. 73 (plus -mdot [r~] r' of memo 001 Eq. 53)
-    r_x_lp = v.cross(r, lp)
-    dvR = v.scale(-1.0, v.add(v.scale(m, v.add(v.cross(r, rpp0), v.cross(omega, r_x_lp))), v.scale(mdot, r_x_lp)))
-    return v.scale(m, r), v.add(v.scale(mdot, r), v.scale(m, lp)), h, hp, A, B, D, dvT, dvR
+    dvT, dvR = moving_mass.relative_motion_rhs(m, mdot, r, lp, rpp0, omega)
+    return s, sp, h, hp, A, B, D, dvT, dvR
 
 
 @jit

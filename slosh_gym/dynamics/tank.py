@@ -9,6 +9,7 @@ zero in update-only mode, so the same code gives Eqs. 31/53 and Eqs. 54/55.
 
 from __future__ import annotations
 
+from slosh_gym.dynamics import moving_mass
 from slosh_gym.dynamics import vec3 as v
 from slosh_gym.dynamics.jit import inline as jit
 from slosh_gym.dynamics.layout import (
@@ -73,23 +74,16 @@ def system_terms(p, po, model, x, xo, omega, mdot, w, wo):
     v.store3(w, wo, r)
     v.store3(w, wo + 3, rp)
     v.store3(w, wo + 6, rpp)
-    i_b = v.madd(i_fc, v.mscale(m, v.tilde_tilde_t(r)))
-    w_x_r = v.cross(omega, r)
-    # [I_B]' w with d/dt([r~][r~]^T) w = 2 (r.r') w - r' (r.w) - r (r'.w)
-    hp = v.add(
-        v.add(v.mv(i_fc_p, omega), v.scale(mdot, v.cross(r, w_x_r))),
-        v.scale(m, v.sub(v.scale(2.0 * v.dot(r, rp), omega), v.add(v.scale(v.dot(r, omega), rp),
-                                                                     v.scale(v.dot(rp, omega), r)))),
-    )
-    s = v.scale(m, r)
+    # the CoM as a point mass, plus the propellant's inertia about its own CoM
+    s, sp, h, hp = moving_mass.hub_terms(m, mdot, r, rp, omega)
+    h = v.add(h, v.mv(i_fc, omega))
+    hp = v.add(hp, v.mv(i_fc_p, omega))
     dvT = v.ZERO3
     dvR = v.ZERO3
     if mdot != 0.0:  # r' = r'' = 0 without flow
-        dvT = v.scale(-1.0, v.add(v.scale(m, rpp), v.scale(2.0 * mdot, rp)))
-        r_x_rp = v.cross(r, rp)
-        dvR = v.scale(-1.0, v.add(v.scale(m, v.add(v.cross(r, rpp), v.cross(omega, r_x_rp))), v.scale(mdot, r_x_rp)))
-    return (s, v.add(v.scale(mdot, r), v.scale(m, rp)), v.mv(i_b, omega), hp,
-            v.mscale(m, v.EYE33), v.mscale(-1.0, v.tilde(s)), i_b, dvT, dvR)
+        dvT, dvR = moving_mass.relative_motion_rhs(m, mdot, r, rp, rpp, omega)
+    return (s, sp, h, hp, v.mscale(m, v.EYE33), v.mscale(-1.0, v.tilde(s)),
+            v.madd(i_fc, v.mscale(m, v.tilde_tilde_t(r))), dvT, dvR)
 
 
 @jit
