@@ -55,7 +55,29 @@ from agents.run_config import DEFAULTS, REPO, load_run_config
 from agents.run_files import RunFolder, check_output_folder, clear_run, remove_stale_temporaries, write_text
 
 __all__ = ["DEFAULTS", "REPO", "action_repeat_wrapper", "interrupts_raise", "load_run_config", "run_info",
-           "shaped_bonus", "start_run", "train"]
+           "shaped_bonus", "source_revision", "start_run", "train"]
+
+
+def source_revision(root: Path = REPO, module: Path = Path(__file__)) -> dict[str, Any]:
+    """The git revision of the source tree the package runs from and whether it had uncommitted
+    changes; ``None`` for both when it runs from an installed copy. A wheel installed into a
+    virtual environment that sits inside some git repository would otherwise report that
+    repository's revision, so the revision counts only when ``root`` is the top of a work tree
+    that tracks ``module`` (this very file)."""
+    def git(*args: str) -> subprocess.CompletedProcess:
+        return subprocess.run(["git", "-C", str(root), *args], capture_output=True, text=True)
+
+    try:
+        top = git("rev-parse", "--show-toplevel")
+        relative = module.resolve().relative_to(root.resolve()).as_posix()
+        tracked = top.returncode == 0 and Path(top.stdout.strip()).resolve() == root.resolve() \
+            and git("ls-files", "--error-unmatch", relative).returncode == 0
+        if tracked:
+            return {"revision": git("rev-parse", "HEAD").stdout.strip(),
+                    "dirty": bool(git("status", "--porcelain").stdout.strip())}
+    except (OSError, ValueError):
+        pass
+    return {"revision": None, "dirty": None}
 
 
 def run_info(cfg: dict[str, Any]) -> dict[str, Any]:
@@ -66,16 +88,8 @@ def run_info(cfg: dict[str, Any]) -> dict[str, Any]:
             versions[pkg] = metadata.version(pkg)
         except metadata.PackageNotFoundError:
             versions[pkg] = None
-    git: dict[str, Any] = {}
-    try:
-        git["revision"] = subprocess.run(["git", "rev-parse", "HEAD"], cwd=REPO, capture_output=True, text=True,
-                                         check=True).stdout.strip()
-        git["dirty"] = bool(subprocess.run(["git", "status", "--porcelain"], cwd=REPO,
-                                           capture_output=True, text=True).stdout.strip())
-    except (OSError, subprocess.CalledProcessError):
-        git["revision"] = None
     return {"versions": versions, "python": sys.version.split()[0], "platform": platform.platform(),
-            "cpu_count": os.cpu_count(), "git": git, "command": sys.argv,
+            "cpu_count": os.cpu_count(), "git": source_revision(), "command": sys.argv,
             "started": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
 
 
