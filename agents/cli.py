@@ -144,8 +144,8 @@ def evaluate_parser() -> argparse.ArgumentParser:
     p.add_argument("--names", nargs="+", help="display names of the policies, in order")
     p.add_argument("--rigid-reference", action="store_true",
                    help="also run each policy on the rigid equivalent (slosh: false) of the same episodes and report "
-                        "slosh/rigid per headline metric with paired 95 %% CIs (rigid_reference*.md/json); settling "
-                        "times to --tol-deg")
+                        "slosh/rigid per headline metric with paired 95 %% CIs (rigid_reference*.md/json, the paired "
+                        "figure rigid_reference*.png); settling times to --tol-deg")
     return p
 
 
@@ -162,7 +162,7 @@ def main_evaluate(argv: list[str] | None = None) -> int:
 
         report_rigid_reference(args.policies, result["env_id"], result["env_kwargs"],
                                list(range(args.seed, args.seed + args.episodes)), args.output, args.names,
-                               settle_tol_deg=args.tol_deg)
+                               settle_tol_deg=args.tol_deg, plots=not args.no_plots)
     return 0
 
 

@@ -62,6 +62,14 @@ class Horizons:
         ends = [*starts[1:], task.burn.duration]
         return cls(task.control_period, tuple(b - a for a, b in zip(starts, ends, strict=True)))
 
+    @classmethod
+    def for_env(cls, env_id: str, env_kwargs: dict[str, Any] | None = None) -> Horizons:
+        """The horizons of ``env_id``'s task as ``env_kwargs`` configure it."""
+        env = make_batch(env_id, 1, env_kwargs)
+        horizons = cls.of(env.task)
+        env.close()
+        return horizons
+
 
 def metric_values(rows: list[dict[str, Any]], key: str, horizons: Horizons) -> np.ndarray:
     """One metric per episode, with settling times that never came replaced (``Horizons``)."""
@@ -129,18 +137,22 @@ def check_same_episodes(env_id: str, seeds: list[int], env_kwargs: dict[str, Any
 
 def rigid_reference(policy: Policy, env_id: str, seeds: list[int], env_kwargs: dict[str, Any] | None = None,
                     metrics: tuple[str, ...] | None = None, rigid_policy: Policy | None = None,
-                    settle_tol_deg: float | None = None) -> dict[str, Any]:
+                    settle_tol_deg: float | None = None, record: bool = False) -> dict[str, Any]:
     """Run ``policy`` on the configured task and ``rigid_policy`` (default: the same) on its
     rigid equivalent over the same seeds, settling to ``settle_tol_deg`` (default: the rollouts'
     1 deg); return {"ratios": {metric: PairedRatio slosh/rigid}, "slosh", "rigid": per-episode
-    rows, "horizons"}."""
+    rows, "horizons", "metrics", "settle_tol_deg", "trajectories": {"slosh", "rigid"} (empty
+    lists unless ``record``)}."""
     kwargs = dict(env_kwargs or {})
     rigid = {**kwargs, "slosh": False}
     horizons = check_same_episodes(env_id, seeds, kwargs, rigid)
-    slosh_rows, _ = run_episodes(policy, env_id, seeds, kwargs, settle_tol_deg=settle_tol_deg)
-    rigid_rows, _ = run_episodes(rigid_policy or policy, env_id, seeds, rigid, settle_tol_deg=settle_tol_deg)
-    table = paired_table(slosh_rows, rigid_rows, metrics or headline_metrics(env_id), horizons)
-    return {"ratios": table, "slosh": slosh_rows, "rigid": rigid_rows, "horizons": horizons}
+    slosh_rows, slosh_trajs = run_episodes(policy, env_id, seeds, kwargs, record=record, settle_tol_deg=settle_tol_deg)
+    rigid_rows, rigid_trajs = run_episodes(rigid_policy or policy, env_id, seeds, rigid, record=record,
+                                           settle_tol_deg=settle_tol_deg)
+    metrics = metrics or headline_metrics(env_id)
+    table = paired_table(slosh_rows, rigid_rows, metrics, horizons)
+    return {"ratios": table, "slosh": slosh_rows, "rigid": rigid_rows, "horizons": horizons, "metrics": metrics,
+            "settle_tol_deg": settle_tol_deg, "trajectories": {"slosh": slosh_trajs, "rigid": rigid_trajs}}
 
 
 def _mean(values: np.ndarray) -> float:
@@ -158,30 +170,40 @@ def format_ratio_table(result: dict[str, Any], labels: tuple[str, str] = ("slosh
     return "\n".join(lines)
 
 
-def write_rigid_reference(result: dict[str, Any], out: Path, name: str) -> list[Path]:
-    """rigid_reference_<name>.md (the table) and .json (ratios and every episode)."""
+def write_rigid_reference(result: dict[str, Any], out: Path, name: str, plots: bool = True) -> list[Path]:
+    """rigid_reference_<name>.md (the table), .json (ratios and every episode) and, with
+    ``plots``, .png (slosh against rigid on the headline metrics, paired per seed)."""
     out.mkdir(parents=True, exist_ok=True)
     md, js = out / f"rigid_reference_{name}.md", out / f"rigid_reference_{name}.json"
     md.write_text(format_ratio_table(result) + "\n")
     js.write_text(json.dumps({"ratios": {k: vars(v) for k, v in result["ratios"].items()},
                               "slosh": result["slosh"], "rigid": result["rigid"]}, indent=1, default=float))
-    return [md, js]
+    if not plots:
+        return [md, js]
+    from agents.plots import plot_comparison
+
+    runs = {run: (result[run], result["trajectories"][run]) for run in ("slosh", "rigid")}
+    png = plot_comparison(runs, out / f"rigid_reference_{name}.png", result["metrics"], result["horizons"],
+                          reference="rigid", settle_tol_deg=result["settle_tol_deg"],
+                          title=f"{name}: sloshing vehicle vs its rigid equivalent (slosh: false)")
+    return [md, js, png]
 
 
 def report_rigid_reference(policies: list[str | Policy], env_id: str, env_kwargs: dict[str, Any], seeds: list[int],
                            output_dir: str | Path | None, names: list[str] | None = None,
-                           settle_tol_deg: float | None = None) -> dict[str, Any]:
+                           settle_tol_deg: float | None = None, plots: bool = True) -> dict[str, Any]:
     """``slosh-gym evaluate --rigid-reference``: rigid_reference for each policy, printed and
-    (output_dir not None) written; returns {policy name: result}."""
+    (output_dir not None) written, with the figure if ``plots``; returns {policy name: result}."""
     results = {}
     for k, spec in enumerate(policies):
         policy = load_policy(spec) if isinstance(spec, str) else spec
         name = names[k] if names and k < len(names) else policy.name
-        result = rigid_reference(policy, env_id, seeds, env_kwargs, settle_tol_deg=settle_tol_deg)
+        result = rigid_reference(policy, env_id, seeds, env_kwargs, settle_tol_deg=settle_tol_deg,
+                                 record=plots and output_dir is not None)
         print(f"{name} on {env_id}: slosh/rigid over {len(seeds)} replayed episodes (ratio of means, paired "
               f"bootstrap 95 % CI; settling to {settle_tol_deg or 1.0} deg)")
         print(format_ratio_table(result))
         if output_dir is not None:
-            write_rigid_reference(result, Path(output_dir), name)
+            write_rigid_reference(result, Path(output_dir), name, plots)
         results[name] = result
     return results

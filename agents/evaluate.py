@@ -24,6 +24,7 @@ import math
 from pathlib import Path
 from typing import Any
 
+from agents.baselines import MRPFeedback
 from agents.policies import Policy, load_policy, run_config_of
 from agents.rollout import DEFAULT_SUCCESS, run_episodes, summarize
 from slosh_gym.config import check_int
@@ -87,6 +88,17 @@ def markdown_table(summaries: dict[str, dict[str, float]]) -> str:
     return "\n".join(out)
 
 
+def _plot_comparison(results: dict[str, tuple[list[dict[str, Any]], list[Any]]], reference: str | None,
+                     env_id: str, env_kwargs: dict[str, Any], out: Path, success: dict[str, float]) -> Path:
+    """comparison.png: the policies on ``env_id``'s headline metrics, paired against ``reference``."""
+    from agents.comparison import Horizons, headline_metrics
+    from agents.plots import plot_comparison
+
+    return plot_comparison(results, out / "comparison.png", headline_metrics(env_id),
+                           Horizons.for_env(env_id, env_kwargs), reference=reference, success=success,
+                           settle_tol_deg=success["error_deg"], title=f"{' vs '.join(results)} on {env_id}")
+
+
 def evaluate(policies: list[str | Policy], episodes: int = 100, seed: int = 10_000, env_id: str | None = None,
              env_kwargs: dict[str, Any] | None = None, output_dir: str | Path | None = "eval",
              plot_episodes: int | list[int] = 2, plots: bool = True, success: dict[str, float] | None = None,
@@ -110,6 +122,7 @@ def evaluate(policies: list[str | Policy], episodes: int = 100, seed: int = 10_0
     chosen = list(range(plot_episodes)) if isinstance(plot_episodes, int) else list(plot_episodes)
     results: dict[str, tuple[list[dict[str, Any]], list[Any]]] = {}
     files: list[str] = []
+    reference = None  # the paired view's reference: the first baseline, else the first policy
     for k, p in enumerate(policies):
         pol = load_policy(p) if isinstance(p, str) else p
         name = names[k] if names and k < len(names) else pol.name
@@ -118,6 +131,8 @@ def evaluate(policies: list[str | Policy], episodes: int = 100, seed: int = 10_0
             name, j = f"{base}_{j}", j + 1
         metrics, trajs = run_episodes(pol, env_id, seeds, env_kwargs, record=bool(out and plots), success=success)
         results[name] = (metrics, trajs)
+        if reference is None and isinstance(pol, MRPFeedback):
+            reference = name
         if out:
             path = out / f"{name}_episodes.csv"
             with open(path, "w", newline="") as f:
@@ -149,10 +164,7 @@ def evaluate(policies: list[str | Policy], episodes: int = 100, seed: int = 10_0
         (out / "summary.md").write_text(markdown_table(summaries) + "\n")
         files += [str(out / "summary.json"), str(out / "summary.csv"), str(out / "summary.md")]
         if plots:
-            from agents.plots import plot_comparison
-
-            files.append(str(plot_comparison(results, out / "comparison.png", success,
-                                             title=f"{' vs '.join(results)}: {env_id}, seeds {seeds[0]}-{seeds[-1]}")))
+            files.append(str(_plot_comparison(results, reference, env_id, env_kwargs, out, success)))
     if verbose:
         print(f"{env_id} {env_kwargs or ''}: {episodes} episodes, seeds {seeds[0]}..{seeds[-1]}; success = final "
               f"error <= {success['error_deg']} deg and rate <= {success['rate_deg_s']} deg/s")

@@ -1,11 +1,19 @@
-"""PNG figures: one episode's time histories, a policy-vs-policy comparison, training learning curves."""
+"""PNG figures: one episode's time histories, a policy-vs-policy comparison on the task's
+headline metrics (also slosh vs rigid), training learning curves."""
 
 from __future__ import annotations
 
+import textwrap
+from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from agents.comparison import Horizons, metric_values
+from agents.rollout import DEFAULT_SUCCESS
+from agents.stats import paired_ratio
 
 
 def _plt():
@@ -17,9 +25,10 @@ def _plt():
     return plt
 
 
-def _save(fig: Any, path: str | Path, title: str) -> Path:
-    """Title, lay out, write (creating the folder) and close a figure."""
-    fig.suptitle(title)
+def _save(fig: Any, path: str | Path, title: str | None = None) -> Path:
+    """Title (unless None), lay out, write (creating the folder) and close a figure."""
+    if title is not None:
+        fig.suptitle(title)
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -78,47 +87,204 @@ def _stack(trajs: list[Any], attr: str) -> np.ndarray:
     return out
 
 
-def plot_comparison(results: dict[str, tuple[list[dict[str, Any]], list[Any]]], path: str | Path,
-                    success: dict[str, float] | None = None, title: str = "") -> Path:
-    """Policies side by side over the same seeds: attitude error and rate versus time (median and
-    10-90 % band), distribution of final errors, success rate and propellant."""
-    plt = _plt()
-    success = success or {"error_deg": 1.0, "rate_deg_s": 0.05}
-    fig, ax = plt.subplots(2, 2, figsize=(11, 8))
+def _finite(samples: Sequence[np.ndarray]) -> np.ndarray:
+    values = np.concatenate([np.asarray(s, dtype=float).ravel() for s in samples]) if samples else np.empty(0)
+    return values[np.isfinite(values)]
+
+
+def informative(samples: Sequence[np.ndarray]) -> bool:
+    """Whether a metric's values differ anywhere: one equal in every episode of every policy
+    (e.g. 0 kg of propellant under wheel or torque actuation) carries no information."""
+    values = _finite(samples)
+    return values.size > 0 and bool(values.min() < values.max())
+
+
+def common_bins(samples: Sequence[np.ndarray], bins: int = 30) -> tuple[np.ndarray, bool]:
+    """Histogram bin edges shared by every sample (their finite values), and whether they are
+    log-spaced: they are when every value is positive and the values span a decade or more."""
+    values = _finite(samples)
+    if values.size == 0:
+        raise ValueError("common_bins: the samples hold no finite value")
+    lo, hi = float(values.min()), float(values.max())
+    if lo > 0.0 and hi >= 10.0 * lo:
+        return np.geomspace(lo, hi, bins + 1), True
+    if lo == hi:
+        lo, hi = lo - 0.5, hi + 0.5
+    return np.linspace(lo, hi, bins + 1), False
+
+
+def metric_label(key: str, settle_tol_deg: float | None = None) -> str:
+    """Axis label with its unit for a per-episode metric (``agents.rollout``, ``agents.manoeuvres``)."""
+    if key in METRIC_LABELS:
+        label = METRIC_LABELS[key]
+    else:
+        stem, _, unit = key.rpartition("_")
+        label = f"{stem.replace('_', ' ')} [{unit}]" if stem and unit in ("deg", "s", "kg") else key
+    if "settling" in key and settle_tol_deg is not None:
+        label = label.replace("settling time", f"settling time to {settle_tol_deg:g} deg")
+    return label
+
+
+METRIC_LABELS = {
+    "delta_v_direction_error_deg": "ΔV-direction error [deg]",
+    "final_error_deg": "final attitude error [deg]",
+    "rms_error_deg": "RMS attitude error [deg]",
+    "propellant_used_kg": "propellant used [kg]",
+    "settling_time_s": "settling time [s]",
+    "manoeuvre_settling_time_s": "settling time per manoeuvre [s]",
+    "manoeuvre_residual_error_deg": "residual error per manoeuvre [deg]",
+}
+
+
+@dataclass(frozen=True)
+class _Metric:
+    """One metric of every policy, per episode (settling times that never came counted as the time left)."""
+
+    key: str
+    label: str
+    values: dict[str, np.ndarray]
+
+    @property
+    def name(self) -> str:
+        """The label without its unit."""
+        return self.label.split(" [")[0]
+
+    def vs(self, name: str, reference: str) -> tuple[str, int, int]:
+        """``name``'s paired ratio of means to ``reference`` (text) and on how many of the seeds
+        where both are finite it is lower."""
+        a, b = self.values[name], self.values[reference]
+        both = np.isfinite(a) & np.isfinite(b)
+        text = str(paired_ratio(a, b)) if both.all() and len(a) > 1 and b.any() else "no ratio"
+        return text, int(np.sum(a[both] < b[both])), int(both.sum())
+
+
+def _wrap(text: str) -> str:
+    return textwrap.fill(text, 44)
+
+
+def _plot_history(ax: Any, trajs: dict[str, list[Any]], colors: dict[str, str], tol_deg: float) -> None:
+    for name, tr in trajs.items():
+        v = np.maximum(_stack(tr, "attitude_error_deg"), 1e-5)
+        t = np.arange(v.shape[1]) * (tr[0].time[1] - tr[0].time[0] if len(tr[0].time) > 1 else 1.0)
+        ax.semilogy(t, np.median(v, axis=0), color=colors[name], label=f"{name} (median)")
+        ax.fill_between(t, *np.percentile(v, [10, 90], axis=0), color=colors[name], alpha=0.2, lw=0)
+    ax.axhline(tol_deg, color="k", ls=":", lw=0.8)
+    ax.set(xlabel="time [s]", ylabel="attitude error [deg]")
+    ax.set_title("attitude error (median, 10-90 % band)", fontsize=10)
+    ax.legend(fontsize=7)
+
+
+def _plot_paired(ax: Any, metric: _Metric, reference: str, colors: dict[str, str]) -> None:
+    x = metric.values[reference]
+    _, log = common_bins(list(metric.values.values()))
+    for name, y in metric.values.items():
+        if name != reference:
+            ratio, lower, n = metric.vs(name, reference)
+            ax.scatter(x, y, s=10, color=colors[name], alpha=0.7,
+                       label=f"{name}: {ratio}, lower on {lower}/{n} seeds")
+    lo, hi = common_bins(list(metric.values.values()), bins=1)[0]
+    ax.plot([lo, hi], [lo, hi], color="k", lw=0.8, ls="--", label="y = x")
+    pad = (hi / lo) ** 0.04 if log else 0.04 * (hi - lo)
+    limits = (lo / pad, hi * pad) if log else (lo - pad, hi + pad)
+    if log:
+        ax.set(xscale="log", yscale="log")
+    ax.set(xlim=limits, ylim=limits, aspect="equal")
+    others = [n for n in metric.values if n != reference]
+    ax.set(xlabel=_wrap(f"{reference}: {metric.label}"),
+           ylabel=_wrap(f"{others[0] if len(others) == 1 else 'policy'}: {metric.label}"))
+    ax.set_title(_wrap(f"{metric.name}, paired: one point per seed"), fontsize=10)
+    ax.legend(fontsize=7, title=f"ratio of means to {reference} [95 % CI]", title_fontsize=7)
+
+
+def _plot_histogram(ax: Any, metric: _Metric, colors: dict[str, str], reference: str | None) -> None:
+    edges, log = common_bins(list(metric.values.values()))
+    for name, v in metric.values.items():
+        finite = v[np.isfinite(v)]
+        label = f"{name}: {np.mean(finite):.3g}" if finite.size else f"{name}: no value"
+        if reference is not None and name != reference:
+            label += f", {metric.vs(name, reference)[0]}"
+        ax.hist(finite, bins=edges, histtype="step", lw=1.5, color=colors[name], label=label)
+    if log:
+        ax.set_xscale("log")
+    ax.set(xlabel=_wrap(metric.label), ylabel="episodes")
+    ax.set_title(_wrap(f"{metric.name} (common bins)"), fontsize=10)
+    paired = f", paired ratio to {reference} [95 % CI]" if reference is not None else ""
+    ax.legend(fontsize=7, title=f"mean{paired}", title_fontsize=7)
+
+
+def _plot_success(ax: Any, rates: dict[str, float], colors: dict[str, str], success: dict[str, float]) -> None:
+    bars = ax.bar(range(len(rates)), [100 * r for r in rates.values()], color=[colors[n] for n in rates])
+    for b, r in zip(bars, rates.values(), strict=True):
+        ax.text(b.get_x() + b.get_width() / 2, 100 * r + 1, f"{100 * r:.0f} %", ha="center", fontsize=8)
+    ax.set_xticks(range(len(rates)), list(rates))
+    ax.set_ylim(0, 112)
+    ax.set(ylabel="success rate [%]")
+    ax.set_title(_wrap(f"success: final error <= {success['error_deg']:g} deg, rate <= {success['rate_deg_s']:g} "
+                       "deg/s"), fontsize=10)
+
+
+def _seed_text(seeds: list[int]) -> str:
+    if seeds == list(range(seeds[0], seeds[0] + len(seeds))):
+        return f"seeds {seeds[0]}..{seeds[-1]}"
+    shown = seeds if len(seeds) <= 4 else [seeds[0], seeds[1], "...", seeds[-1]]
+    return f"seeds {', '.join(map(str, shown))}"
+
+
+def comparison_figure(results: dict[str, tuple[list[dict[str, Any]], list[Any]]], metrics: Sequence[str],
+                      horizons: Horizons, reference: str | None = None, success: dict[str, float] | None = None,
+                      settle_tol_deg: float | None = None, title: str = "") -> Any:
+    """The matplotlib figure of ``plot_comparison``: policies ({name: (per-episode rows,
+    trajectories)}) over the same seeds, judged on the task's ``metrics`` (headline first,
+    ``agents.comparison.headline_metrics``): the attitude error versus time (median and 10-90 %
+    band, if trajectories were recorded); the first metric paired per seed against
+    ``reference`` (default: the first policy); one histogram per metric with bin edges common to
+    every policy; the success rates. A metric equal in every episode of every policy, and
+    success rates equal for every policy, carry no information and get no panel."""
     names = list(results)
-    for c, name in enumerate(names):
-        metrics, trajs = results[name]
-        color = f"C{c}"
-        if trajs:
-            dt = trajs[0].time[1] - trajs[0].time[0] if len(trajs[0].time) > 1 else 1.0
-            for a, attr in ((ax[0, 0], "attitude_error_deg"), (ax[0, 1], "rate_deg_s")):
-                v = np.maximum(_stack(trajs, attr), 1e-5)
-                t = np.arange(v.shape[1]) * dt
-                a.semilogy(t, np.median(v, axis=0), color=color, label=f"{name} (median)")
-                a.fill_between(t, np.percentile(v, 10, axis=0), np.percentile(v, 90, axis=0), color=color,
-                               alpha=0.2, lw=0)
-        fe = np.maximum([m["final_error_deg"] for m in metrics], 1e-5)
-        ax[1, 0].hist(np.log10(fe), bins=30, alpha=0.5, color=color, label=name)
-    ax[0, 0].axhline(success["error_deg"], color="k", ls=":", lw=0.8)
-    ax[0, 0].set(xlabel="time [s]", ylabel="attitude error [deg]", title="attitude error (10-90 % band)")
-    ax[0, 1].axhline(success["rate_deg_s"], color="k", ls=":", lw=0.8)
-    ax[0, 1].set(xlabel="time [s]", ylabel="|omega| [deg/s]", title="body rate (10-90 % band)")
-    ax[0, 0].legend(fontsize=8)
-    ax[1, 0].axvline(np.log10(success["error_deg"]), color="k", ls=":", lw=0.8)
-    ax[1, 0].set(xlabel="log10 final attitude error [deg]", ylabel="episodes", title="final error")
-    ax[1, 0].legend(fontsize=8)
-    x = np.arange(len(names))
-    sr = [100 * np.mean([m["success"] for m in results[n][0]]) for n in names]
-    prop = [np.mean([m["propellant_used_kg"] for m in results[n][0]]) for n in names]
-    bars = ax[1, 1].bar(x, sr, color=[f"C{c}" for c in range(len(names))])
-    for b, s, p in zip(bars, sr, prop, strict=True):
-        ax[1, 1].text(b.get_x() + b.get_width() / 2, s + 1, f"{s:.0f} %\n{p:.2f} kg prop.", ha="center", fontsize=8)
-    ax[1, 1].set_xticks(x, names)
-    ax[1, 1].set_ylim(0, 115)
-    ax[1, 1].set(ylabel="success rate [%]",
-                 title=f"success: final error <= {success['error_deg']} deg, rate <= {success['rate_deg_s']} deg/s")
-    n_ep = len(results[names[0]][0]) if names else 0
-    return _save(fig, path, title or f"{' vs '.join(names)} on {n_ep} seeded episodes")
+    if not names or not all(rows for rows, _ in results.values()):
+        raise ValueError("results: need at least one policy, each with at least one episode")
+    reference = reference or names[0]
+    if reference not in results:
+        raise ValueError(f"reference: {reference!r} is not one of the policies {names}")
+    seeds = [int(r["seed"]) for r in results[names[0]][0]]
+    if any([int(r["seed"]) for r in rows] != seeds for rows, _ in results.values()):
+        raise ValueError("results: every policy must cover the same seeds in the same order")
+    success = {**DEFAULT_SUCCESS, **(success or {})}
+    colors = {name: f"C{c}" for c, name in enumerate(names)}
+    shown = [_Metric(key, metric_label(key, settle_tol_deg),
+                     {n: metric_values(rows, key, horizons) for n, (rows, _) in results.items()})
+             for key in metrics if key in results[names[0]][0][0]]
+    shown = [m for m in shown if informative(list(m.values.values()))]
+    rates = {n: float(np.mean([r["success"] for r in rows])) for n, (rows, _) in results.items()}
+    trajs = {n: tr for n, (_, tr) in results.items() if tr}
+    panels = []
+    if trajs:
+        panels.append(lambda ax: _plot_history(ax, trajs, colors, settle_tol_deg or success["error_deg"]))
+    if shown and len(names) > 1:
+        panels.append(lambda ax: _plot_paired(ax, shown[0], reference, colors))
+    for m in shown:
+        panels.append(lambda ax, m=m: _plot_histogram(ax, m, colors, reference if len(names) > 1 else None))
+    if len(set(rates.values())) > 1:
+        panels.append(lambda ax: _plot_success(ax, rates, colors, success))
+    if not panels:
+        raise ValueError("results: nothing to draw (no trajectory, and every metric is equal in every episode)")
+    cols = min(3, len(panels)) if len(panels) <= 6 else 4
+    rows = -(-len(panels) // cols)
+    fig, ax = _plt().subplots(rows, cols, figsize=(4.8 * cols, 4.2 * rows), squeeze=False)
+    for a, draw in zip(ax.flat, panels, strict=False):
+        draw(a)
+    for a in ax.flat[len(panels):]:
+        a.remove()
+    fig.suptitle(f"{title or ' vs '.join(names)}\n{len(seeds)} episodes per policy, {_seed_text(seeds)}")
+    return fig
+
+
+def plot_comparison(results: dict[str, tuple[list[dict[str, Any]], list[Any]]], path: str | Path,
+                    metrics: Sequence[str], horizons: Horizons, reference: str | None = None,
+                    success: dict[str, float] | None = None, settle_tol_deg: float | None = None,
+                    title: str = "") -> Path:
+    """Write ``comparison_figure`` as a PNG at ``path``."""
+    return _save(comparison_figure(results, metrics, horizons, reference, success, settle_tol_deg, title), path)
 
 
 def plot_learning_curves(curves: dict[str, list[dict[str, str]]], path: str | Path, title: str = "") -> Path:
