@@ -10,7 +10,8 @@ peak slosh angle, peak rate; for Burn-v0 also delta-V achieved and its direction
 ThrustSteering-v0 the headline metrics per manoeuvre (``agents.manoeuvres``: settling time
 after each commanded step, residual error before the next) and their means.
 ``summary.csv``/``summary.json`` aggregate them per policy; ``episode_<policy>_seed<s>.png``
-show chosen episodes, ``comparison.png`` the policies side by side.
+show chosen episodes, ``comparison.png`` the policies on the task's headline metrics
+(paired per seed against the first baseline, ``agents.plots.plot_comparison``).
 
 The env: ``--env``/``--env-kwargs``, else the first PPO model's training config
 (``config.yaml`` beside the model), else ``SloshGym/Pointing-v0`` with its default task.

@@ -181,19 +181,19 @@ def _plot_paired(ax: Any, metric: _Metric, reference: str, colors: dict[str, str
         if name != reference:
             ratio, lower, n = metric.vs(name, reference)
             ax.scatter(x, y, s=10, color=colors[name], alpha=0.7,
-                       label=f"{name}: {ratio}, lower on {lower}/{n} seeds")
+                       label=f"{name}: {ratio}, lower on {lower}/{n}")
     lo, hi = common_bins(list(metric.values.values()), bins=1)[0]
     ax.plot([lo, hi], [lo, hi], color="k", lw=0.8, ls="--", label="y = x")
     pad = (hi / lo) ** 0.04 if log else 0.04 * (hi - lo)
     limits = (lo / pad, hi * pad) if log else (lo - pad, hi + pad)
     if log:
         ax.set(xscale="log", yscale="log")
-    ax.set(xlim=limits, ylim=limits, aspect="equal")
+    ax.set(xlim=limits, ylim=limits)
     others = [n for n in metric.values if n != reference]
     ax.set(xlabel=_wrap(f"{reference}: {metric.label}"),
            ylabel=_wrap(f"{others[0] if len(others) == 1 else 'policy'}: {metric.label}"))
     ax.set_title(_wrap(f"{metric.name}, paired: one point per seed"), fontsize=10)
-    ax.legend(fontsize=7, title=f"ratio of means to {reference} [95 % CI]", title_fontsize=7)
+    ax.legend(fontsize=7, title=f"ratio of means to {reference} [95 % CI], seeds where lower", title_fontsize=7)
 
 
 def _plot_histogram(ax: Any, metric: _Metric, colors: dict[str, str], reference: str | None) -> None:
@@ -206,10 +206,11 @@ def _plot_histogram(ax: Any, metric: _Metric, colors: dict[str, str], reference:
         ax.hist(finite, bins=edges, histtype="step", lw=1.5, color=colors[name], label=label)
     if log:
         ax.set_xscale("log")
+    ax.set_ylim(0, ax.get_ylim()[1] * (1.2 + 0.1 * len(metric.values)))  # headroom for the legend
     ax.set(xlabel=_wrap(metric.label), ylabel="episodes")
     ax.set_title(_wrap(f"{metric.name} (common bins)"), fontsize=10)
     paired = f", paired ratio to {reference} [95 % CI]" if reference is not None else ""
-    ax.legend(fontsize=7, title=f"mean{paired}", title_fontsize=7)
+    ax.legend(fontsize=7, title=f"mean{paired}", title_fontsize=7, loc="upper right")
 
 
 def _plot_success(ax: Any, rates: dict[str, float], colors: dict[str, str], success: dict[str, float]) -> None:
@@ -275,7 +276,7 @@ def comparison_figure(results: dict[str, tuple[list[dict[str, Any]], list[Any]]]
         draw(a)
     for a in ax.flat[len(panels):]:
         a.remove()
-    fig.suptitle(f"{title or ' vs '.join(names)}\n{len(seeds)} episodes per policy, {_seed_text(seeds)}")
+    fig.suptitle(f"{title or ' vs '.join(names)}\neach on the same {len(seeds)} episodes, {_seed_text(seeds)}")
     return fig
 
 

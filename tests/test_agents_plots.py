@@ -54,7 +54,7 @@ def test_burn_figure_leads_with_the_delta_v_direction_error_paired_per_seed() ->
     assert paired.get_xlabel() == "shaped: ΔV-direction error [deg]" and paired.get_xscale() == "log"
     assert "paired" in paired.get_title()
     legend = [t.get_text() for t in paired.get_legend().get_texts()]
-    assert legend[0] == "ppo: x0.50 [0.50, 0.50], lower on 20/20 seeds"
+    assert legend[0] == "ppo: x0.50 [0.50, 0.50], lower on 20/20"
     assert any(ax.get_xlabel() == "ΔV-direction error [deg]" for ax in fig.axes[1:])
 
 
