@@ -140,7 +140,6 @@ METRIC_LABELS = {
 class _Metric:
     """One metric of every policy, per episode (settling times that never came counted as the time left)."""
 
-    key: str
     label: str
     values: dict[str, np.ndarray]
 
@@ -176,13 +175,12 @@ def _plot_history(ax: Any, trajs: dict[str, list[Any]], colors: dict[str, str], 
 
 def _plot_paired(ax: Any, metric: _Metric, reference: str, colors: dict[str, str]) -> None:
     x = metric.values[reference]
-    _, log = common_bins(list(metric.values.values()))
+    (lo, hi), log = common_bins(list(metric.values.values()), bins=1)
     for name, y in metric.values.items():
         if name != reference:
             ratio, lower, n = metric.vs(name, reference)
             ax.scatter(x, y, s=10, color=colors[name], alpha=0.7,
                        label=f"{name}: {ratio}, lower on {lower}/{n}")
-    lo, hi = common_bins(list(metric.values.values()), bins=1)[0]
     ax.plot([lo, hi], [lo, hi], color="k", lw=0.8, ls="--", label="y = x")
     pad = (hi / lo) ** 0.04 if log else 0.04 * (hi - lo)
     limits = (lo / pad, hi * pad) if log else (lo - pad, hi + pad)
@@ -252,7 +250,7 @@ def comparison_figure(results: dict[str, tuple[list[dict[str, Any]], list[Any]]]
         raise ValueError("results: every policy must cover the same seeds in the same order")
     success = {**DEFAULT_SUCCESS, **(success or {})}
     colors = {name: f"C{c}" for c, name in enumerate(names)}
-    shown = [_Metric(key, metric_label(key, settle_tol_deg),
+    shown = [_Metric(metric_label(key, settle_tol_deg),
                      {n: metric_values(rows, key, horizons) for n, (rows, _) in results.items()})
              for key in metrics if key in results[names[0]][0][0]]
     shown = [m for m in shown if informative(list(m.values.values()))]

@@ -84,12 +84,14 @@ def test_panels_without_information_are_dropped() -> None:
     assert any(ax.get_ylabel() == "success rate [%]" for ax in fig.axes)
 
 
-def test_comparison_figure_rejects_unpaired_runs_and_an_unknown_reference() -> None:
+def test_comparison_figure_rejects_unpaired_runs_an_unknown_reference_and_nothing_to_draw() -> None:
     rows = _rows(1.0)
     with pytest.raises(ValueError, match="same seeds"):
         comparison_figure({"a": (rows, []), "b": (rows[::-1], [])}, ("rms_error_deg",), Horizons(0.2))
     with pytest.raises(ValueError, match="reference: 'c'"):
         comparison_figure({"a": (rows, []), "b": (rows, [])}, ("rms_error_deg",), Horizons(0.2), reference="c")
+    with pytest.raises(ValueError, match="nothing to draw"):
+        comparison_figure({"a": (_rows(1.0, propellant_used_kg=0.0), [])}, ("propellant_used_kg",), Horizons(0.2))
 
 
 def test_rigid_reference_writes_the_paired_slosh_vs_rigid_figure(tmp_path, capsys) -> None:
