@@ -9,7 +9,7 @@
 # Pilots (training seed 1, this file's other values; the training's evaluations on seeds
 # 5000..5031, where mrp_pd_ff scores a mean return of 742.9 and a final error of 0.025 deg):
 # - 600k decisions: final error 0.22 deg, return 700 (95 s, half of it numba compilation);
-# - 4M decisions: return 732.6 at 2M and 751.5 at 4M (still rising: +2.6 per 500k at the end),
+# - 4M decisions: return 732.6 at 2M and 751.5 at 4M (still rising: +2.7 per 500k at the end),
 #   final error 0.049 deg, 3.41 kg of propellant (mrp_pd_ff: 3.25 kg), 315 s;
 # - action_repeat 2 (0.4 s decisions, 4M schedule): the same return per decision (732.2 at 2M)
 #   with a higher final rate (0.125 against 0.078 deg/s) and 1.75x the wall time per decision
