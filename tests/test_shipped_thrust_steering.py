@@ -1,0 +1,33 @@
+"""The shipped ThrustSteering-v0 PPO model: trained by its shipped run config from a clean tree,
+loaded by name, and following both commanded steps of held-out episodes."""
+
+import json
+
+import numpy as np
+import yaml
+
+from agents.policies import load_policy
+from agents.rollout import run_episodes
+from agents.run_config import load_run_config
+from slosh_gym.resources import model_path
+
+ENV_ID = "SloshGym/ThrustSteering-v0"
+MODEL = model_path("thrust_steering_ppo")
+HELD_OUT = list(range(50_000, 50_008))
+
+
+def test_the_model_is_the_shipped_run_config_at_one_of_its_seeds_from_a_clean_tree() -> None:
+    used = yaml.safe_load((MODEL / "config.yaml").read_text())
+    info = json.loads((MODEL / "run_info.json").read_text())
+    assert load_run_config(used) == load_run_config("thrust_steering_ppo", seed=used["seed"],
+                                                     output_dir=used["output_dir"])
+    assert info["git"]["dirty"] is False and info["interrupted"] is False
+    assert info["timesteps"] >= used["total_timesteps"]
+
+
+def test_held_out_episodes_settle_every_step_to_a_tenth_of_a_degree_within_the_propellant_budget() -> None:
+    rows, _ = run_episodes(load_policy("thrust_steering_ppo"), ENV_ID, HELD_OUT, settle_tol_deg=0.1)
+    baseline, _ = run_episodes(load_policy("baseline:mrp_pd_ff"), ENV_ID, HELD_OUT, settle_tol_deg=0.1)
+    assert all(np.isfinite(r["manoeuvre_settling_time_s"]) for r in rows)
+    used = sum(r["propellant_used_kg"] for r in rows)
+    assert used <= 1.2 * sum(r["propellant_used_kg"] for r in baseline)
