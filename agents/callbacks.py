@@ -104,7 +104,8 @@ class PeriodicEval(_Every):
 
     def evaluate(self) -> dict[str, Any]:
         t0 = time.time()
-        pol = PPOPolicy(self.model, statistics_of(self.training_env), action_repeat=self.cfg["action_repeat"])
+        pol = PPOPolicy(self.model, statistics_of(self.training_env), action_repeat=self.cfg["action_repeat"],
+                        observation_history=self.cfg["observation_history"])
         s = summarize(run_episodes(pol, self.cfg["env_id"], self.seeds, self.env_kwargs)[0])
         row = {"timesteps": self.num_timesteps, "wall_s": round(time.time() - self.started, 1),
                **{k: s[k] for k in EVAL_COLUMNS if k in s}}

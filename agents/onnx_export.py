@@ -7,7 +7,11 @@ clipping to the action bounds, i.e. what ``agents.policies.PPOPolicy.act`` compu
 decision. The graph is written node by node from the weights (``onnx.helper``), so no exporter
 tracing is involved. ``action_repeat`` (a decision held for that many env steps) is state
 across steps and stays with the caller: it is in the file's metadata, with the env id and
-kwargs the policy was trained on.
+kwargs the policy was trained on. So is ``observation_history`` k: a policy trained with k > 1
+takes ``obs`` of k * obs_dim, the observations of its last k decisions concatenated oldest
+first (zeros for decisions before the episode's first), which the caller keeps. An actor that
+ignores privileged components (``asymmetric_critic``, ``agents.asymmetric``) takes the whole
+observation; the graph multiplies those components by zero.
 
 Running it needs only onnxruntime and numpy::
 
@@ -35,9 +39,16 @@ def actor_layers(policy: Any) -> list[tuple[str, np.ndarray | None, np.ndarray |
     """The actor as (operator, weight, bias): Gemm for each Linear, then the activations, ending
     with the action mean (SB3's ``mlp_extractor.policy_net`` then ``action_net``)."""
     import torch
+    from stable_baselines3.common.torch_layers import FlattenExtractor
+
+    from agents.asymmetric import ActorInput
 
     if getattr(policy, "squash_output", False) or not hasattr(policy, "action_net"):
         raise ValueError("model: must be a PPO MlpPolicy with a Gaussian action (no squashing)")
+    extractor = getattr(policy, "pi_features_extractor", None)
+    if not isinstance(extractor, (FlattenExtractor, ActorInput)):
+        raise ValueError(f"model: the actor's features extractor {type(extractor).__name__} has no ONNX export here "
+                         f"(supported: FlattenExtractor, agents.asymmetric.ActorInput)")
     layers: list[tuple[str, np.ndarray | None, np.ndarray | None]] = []
     for module in [*policy.mlp_extractor.policy_net, policy.action_net]:
         if isinstance(module, torch.nn.Linear):
@@ -54,6 +65,8 @@ def onnx_graph(policy: PPOPolicy, metadata: dict[str, str]) -> Any:
     """The ONNX model of ``policy``'s deterministic action."""
     import onnx
     from onnx import TensorProto, helper, numpy_helper
+
+    from agents.asymmetric import actor_mask
 
     sb3 = policy.model.policy
     obs_dim = int(np.prod(policy.model.observation_space.shape))
@@ -75,6 +88,10 @@ def onnx_graph(policy: PPOPolicy, metadata: dict[str, str]) -> Any:
                   helper.make_node("Clip", ["scaled", const("clip_low", -stats.clip_obs),
                                             const("clip_high", stats.clip_obs)], ["normalized"])]
         x = "normalized"
+    mask = actor_mask(sb3)
+    if mask is not None:
+        nodes.append(helper.make_node("Mul", [x, const("actor_mask", mask)], ["actor_input"]))
+        x = "actor_input"
     for k, (op, weight, bias) in enumerate(actor_layers(sb3)):
         y = f"layer{k}"
         if op == "Gemm":
@@ -111,7 +128,8 @@ def export_onnx(model_spec: str | Path, output: str | Path | None = None) -> Pat
         raise ValueError("model: the action bounds must be the same for every action component")
     env_id, env_kwargs = model_env(str(model_spec)) or ("SloshGym/Pointing-v0", {})
     metadata = {"env_id": env_id, "env_kwargs": json.dumps(env_kwargs), "action_repeat": str(policy.action_repeat),
-                "source": str(model_spec), "slosh_gym_version": __version__}
+                "observation_history": str(policy.observation_history), "source": str(model_spec),
+                "slosh_gym_version": __version__}
     name = Path(model_spec).stem if Path(model_spec).suffix == ".zip" else Path(model_spec).name
     path = Path(output) if output is not None else Path(f"{name}.onnx")
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -120,8 +138,10 @@ def export_onnx(model_spec: str | Path, output: str | Path | None = None) -> Pat
 
 
 def recorded_observations(policy: PPOPolicy, env_id: str, env_kwargs: dict[str, Any], num_envs: int = 8,
-                          steps: int = 64, seed: int = 0) -> np.ndarray:
-    """Observations of ``policy`` acting in ``num_envs`` seeded episodes for ``steps`` steps."""
+                          decisions: int = 64, seed: int = 0) -> np.ndarray:
+    """The model inputs (``PPOPolicy.last_input``: stacked with ``observation_history``, not
+    normalised) of ``policy`` deciding ``decisions`` times in ``num_envs`` seeded episodes, one
+    decision every ``action_repeat`` steps."""
     import gymnasium as gym
 
     import slosh_gym  # noqa: F401  (registers the environments)
@@ -129,10 +149,12 @@ def recorded_observations(policy: PPOPolicy, env_id: str, env_kwargs: dict[str, 
     envs = gym.make_vec(env_id, num_envs=num_envs, **env_kwargs)
     obs, _ = envs.reset(seed=seed)
     policy.reset(envs)
-    seen = [obs]
-    for _ in range(steps - 1):
-        obs = envs.step(policy.act(obs, envs))[0]
-        seen.append(obs)
+    seen = []
+    for step in range(decisions * policy.action_repeat):
+        action = policy.act(obs, envs)
+        if step % policy.action_repeat == 0:
+            seen.append(policy.last_input)
+        obs = envs.step(action)[0]
     envs.close()
     return np.concatenate(seen).astype(np.float32)
 
@@ -152,7 +174,8 @@ def export_parser() -> argparse.ArgumentParser:
         prog="slosh-gym export-onnx",
         description="Export a trained PPO policy to one ONNX file (observation normalisation and clipping, "
                     "deterministic action, action clipping), then check it with onnxruntime against SB3's "
-                    "deterministic actions on observations recorded from the policy's own episodes.",
+                    "deterministic actions on the inputs of the policy's own decisions in seeded episodes "
+                    "(stacked with the model's observation_history).",
         epilog="examples:\n  slosh-gym export-onnx pointing_ppo\n"
                "  slosh-gym export-onnx runs/pointing_ppo/best -o policy.onnx",
         formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -173,6 +196,6 @@ def main_export(argv: list[str] | None = None) -> int:
         policy = PPOPolicy.load(args.model)
         env_id, env_kwargs = model_env(args.model) or ("SloshGym/Pointing-v0", {})
         obs = recorded_observations(policy, env_id, env_kwargs)
-        print(f"max |onnx - sb3| over {len(obs)} recorded observations of {env_id}: "
+        print(f"max |onnx - sb3| over {len(obs)} recorded model inputs of {env_id}: "
               f"{max_difference(path, policy, obs):.2e}")
     return 0

@@ -78,6 +78,7 @@ class TrainedFor:
     action_mode: str
     normalize_obs: bool
     action_repeat: int
+    observation_history: int
     config_path: Path
 
 
@@ -107,7 +108,8 @@ def trained_for(model_path: Path) -> TrainedFor | None:
     env = make_batch(cfg["env_id"], 1, cfg["env_kwargs"])
     mode = env.task.action_mode
     env.close()
-    return TrainedFor(cfg["env_id"], cfg["env_kwargs"], mode, cfg["normalize"]["obs"], cfg["action_repeat"], cfg_path)
+    return TrainedFor(cfg["env_id"], cfg["env_kwargs"], mode, cfg["normalize"]["obs"], cfg["action_repeat"],
+                      cfg["observation_history"], cfg_path)
 
 
 def load_model(zip_path: Path, **kwargs: Any) -> Any:
@@ -150,25 +152,32 @@ class PPOPolicy(Policy):
     """A stable-baselines3 PPO model plus its VecNormalize statistics; deterministic actions
     (the mean of the Gaussian, clipped to [-1, 1]) unless ``deterministic=False``.
 
-    ``trained`` (read by ``load`` from the run's config.yaml) lets ``check_env`` refuse an env
-    of another id or action mode; the spaces are always checked."""
+    ``observation_history`` k > 1: the model's input is the observations of the last k decisions
+    (``model_input``). ``trained`` (read by ``load`` from the run's config.yaml, with
+    ``action_repeat`` and ``observation_history``) lets ``check_env`` refuse an env of another id
+    or action mode; the spaces are always checked."""
 
     def __init__(self, model: Any, vecnormalize: Any = None, name: str = "ppo", deterministic: bool = True,
-                 action_repeat: int = 1, trained: TrainedFor | None = None) -> None:
+                 action_repeat: int = 1, trained: TrainedFor | None = None, observation_history: int = 1) -> None:
         self.model = model
         self.vecnormalize = vecnormalize
         self.name = name
         self.deterministic = deterministic
         self.action_repeat = int(action_repeat)
+        self.observation_history = int(observation_history)
         self.trained = trained
+        self.last_input: np.ndarray | None = None  # the model's input at the latest decision (not normalised)
         self._held: np.ndarray | None = None
         self._count = 0
+        self._history: Any = None  # SB3 StackedObservations of the current episodes
 
     def reset(self, env: Any = None) -> None:
         """Start of episodes: the next act() decides afresh (action_repeat > 1 holds actions
-        for action_repeat calls, counted from here; all sub-envs are assumed in phase)."""
+        for action_repeat calls, counted from here; all sub-envs are assumed in phase) and the
+        observation history starts again from zeros."""
         self._held = None
         self._count = 0
+        self._history = None
 
     @classmethod
     def load(cls, path: str | Path, name: str | None = None, deterministic: bool = True) -> PPOPolicy:
@@ -194,14 +203,45 @@ class PPOPolicy(Policy):
                 raise ValueError(f"{stats_path}: statistics for observations of shape {tuple(n_stats)}, the model "
                                  f"{zip_path} takes {tuple(n_model)}")
         return cls(model, stats, name=name or "ppo", deterministic=deterministic,
-                   action_repeat=trained.action_repeat if trained else 1, trained=trained)
+                   action_repeat=trained.action_repeat if trained else 1, trained=trained,
+                   observation_history=trained.observation_history if trained else 1)
+
+    def input_space(self, observation_space: Any) -> Any:
+        """The space of the model's input for an env with ``observation_space``: that space, or
+        VecFrameStack's stacked space of ``observation_history`` of its observations."""
+        from stable_baselines3.common.vec_env.stacked_observations import StackedObservations
+
+        if self.observation_history == 1:
+            return observation_space
+        return StackedObservations(1, self.observation_history, observation_space).stacked_observation_space
+
+    def model_input(self, obs: np.ndarray) -> np.ndarray:
+        """The model's (not normalised) input for a decision on ``obs``: ``obs`` itself, or with
+        ``observation_history`` k the observations of the last k decisions since ``reset()``
+        concatenated oldest first, zeros before the first, as VecFrameStack builds it in training.
+        Call once per decision."""
+        from gymnasium import spaces
+        from stable_baselines3.common.vec_env.stacked_observations import StackedObservations
+
+        obs = np.asarray(obs, dtype=np.float32)
+        if self.observation_history == 1:
+            return obs
+        batch = obs.reshape(-1, obs.shape[-1])
+        if self._history is None or self._history.stacked_obs.shape[0] != batch.shape[0]:
+            space = spaces.Box(-np.inf, np.inf, (obs.shape[-1],), np.float32)
+            self._history = StackedObservations(batch.shape[0], self.observation_history, space)
+            stacked = self._history.reset(batch)
+        else:
+            stacked = self._history.update(batch, np.zeros(batch.shape[0], dtype=bool), [{} for _ in batch])[0]
+        return stacked.reshape(*obs.shape[:-1], -1).copy()
 
     def check_env(self, env: Any, env_id: str) -> None:
         """``ValueError`` unless ``env`` has the spaces, id and action mode the model was trained with."""
         problems = []
         obs_space, act_space = env.single_observation_space, env.single_action_space
-        if not _same_box(self.model.observation_space, obs_space):
-            problems.append(f"observation space {_space_text(obs_space)} (trained on "
+        if not _same_box(self.model.observation_space, self.input_space(obs_space)):
+            stacked = f" x observation_history {self.observation_history}" if self.observation_history > 1 else ""
+            problems.append(f"observation space {_space_text(obs_space)}{stacked} (trained on "
                             f"{_space_text(self.model.observation_space)})")
         if not _same_box(self.model.action_space, act_space):
             problems.append(f"action space {_space_text(act_space)} (trained on "
@@ -220,7 +260,8 @@ class PPOPolicy(Policy):
 
     def act(self, obs: np.ndarray, env: Any = None) -> np.ndarray:
         if self._held is None or self._count % self.action_repeat == 0 or self._held.shape[:-1] != obs.shape[:-1]:
-            action, _ = self.model.predict(self.normalize(obs), deterministic=self.deterministic)
+            self.last_input = self.model_input(obs)
+            action, _ = self.model.predict(self.normalize(self.last_input), deterministic=self.deterministic)
             self._held = np.clip(action, -1.0, 1.0)
         self._count += 1
         return self._held.copy()

@@ -44,6 +44,8 @@ def check_rllib_config(cfg: dict[str, Any]) -> None:
     refused = [("normalize.obs", nz["obs"], "the env's observations are already scaled to [-1, 1]; set false"),
                ("normalize.reward", nz["reward"], "set false"),
                ("action_repeat", int(cfg["action_repeat"]) != 1, "must be 1"),
+               ("observation_history", int(cfg["observation_history"]) != 1, "must be 1"),
+               ("asymmetric_critic", bool(cfg["asymmetric_critic"]), "must be false"),
                ("reward_shaping.precision_weight", float(rs["precision_weight"]) != 0.0, "must be 0"),
                ("reward_shaping.progress_weight", float(rs["progress_weight"]) != 0.0, "must be 0"),
                ("ppo.target_kl", cfg["ppo"]["target_kl"] is not None, "must be null (no early stop in RLlib)")]

@@ -14,7 +14,7 @@ import copy
 import difflib
 from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from slosh_gym.config import (
     check_bool,
@@ -30,6 +30,9 @@ from slosh_gym.config import (
 )
 from slosh_gym.resources import read_config
 
+if TYPE_CHECKING:
+    from slosh_gym.envs.observation import ObservationLayout
+
 REPO = Path(__file__).resolve().parents[1]
 
 DEFAULTS: dict[str, Any] = {
@@ -44,6 +47,12 @@ DEFAULTS: dict[str, Any] = {
     # the policy decides every action_repeat env steps and holds its action in between
     # (agents.train.ActionRepeat; PPOPolicy reads it back from the model's config.yaml)
     "action_repeat": 1,
+    # the policy sees the observations of its last k decisions, oldest first (SB3 VecFrameStack in
+    # training, zeros before the episode's first; PPOPolicy rebuilds the same stack at evaluation)
+    "observation_history": 1,
+    # the critic also sees the privileged observation entries (env_kwargs observe_slosh: true), the actor
+    # does not (agents.asymmetric.AsymmetricActorCriticPolicy)
+    "asymmetric_critic": False,
     "normalize": {"obs": True, "reward": True, "clip_obs": 10.0, "clip_reward": 10.0},
     "ppo": {
         "learning_rate": 3.0e-4,
@@ -140,6 +149,8 @@ SCHEMA: dict[str, Any] = {
     "output_dir": check_name,
     "torch_threads": _count(1),
     "action_repeat": _count(1),
+    "observation_history": _count(1),
+    "asymmetric_critic": check_bool,
     "normalize": {"obs": check_bool, "reward": check_bool, "clip_obs": check_positive, "clip_reward": check_positive},
     "ppo": {
         "learning_rate": check_positive,
@@ -177,9 +188,9 @@ def _check_section(path: str, data: Any, schema: Mapping[str, Any], optional: se
     return out
 
 
-def _check_env(path: str, env_id: str, env_kwargs: dict[str, Any]) -> tuple[str, ...]:
-    """Build the env once (one sub-env) so that a bad kwarg fails now, naming ``path``; the
-    names of its observation entries."""
+def _check_env(path: str, env_id: str, env_kwargs: dict[str, Any]) -> ObservationLayout:
+    """Build the env once (one sub-env) so that a bad kwarg fails now, naming ``path``; its
+    observation layout."""
     from agents.rollout import make_batch
 
     try:
@@ -187,7 +198,7 @@ def _check_env(path: str, env_id: str, env_kwargs: dict[str, Any]) -> tuple[str,
     except ValueError as exc:
         named = str(exc).startswith((f"{path}:", "env_id:"))
         raise (exc if named else ValueError(f"{path}: {exc}")) from None
-    observed = tuple(batch.model.observation.names)
+    observed = batch.model.observation
     batch.close()
     return observed
 
@@ -213,9 +224,12 @@ def check_run_config(cfg: Mapping[str, Any]) -> dict[str, Any]:
         check_rllib_config(out)
     observed = _check_env("env_kwargs", out["env_id"], out["env_kwargs"])
     progress = out["reward_shaping"]["progress_weight"]
-    if progress > 0.0 and not set(PROGRESS_ERRORS) & set(observed):
+    if progress > 0.0 and not set(PROGRESS_ERRORS) & set(observed.names):
         raise field_error("reward_shaping.progress_weight", f"must be 0 for {out['env_id']}, which observes no error "
-                          f"angle ({' or '.join(PROGRESS_ERRORS)}; it observes {list(observed)})", progress)
+                          f"angle ({' or '.join(PROGRESS_ERRORS)}; it observes {list(observed.names)})", progress)
+    if out["asymmetric_critic"] and not any(e.privileged and e.size for e in observed.entries):
+        raise field_error("asymmetric_critic", f"needs a privileged observation entry for the critic: set env_kwargs "
+                          f"observe_slosh: true (the env observes {list(observed.names)})", True)
     if out["eval"]["env_kwargs"] is not None:
         _check_env("eval.env_kwargs", out["env_id"], out["eval"]["env_kwargs"])
     return out

@@ -137,7 +137,7 @@ def action_repeat_wrapper(venv: Any, k: int) -> Any:
 
 
 def _make_vec(cfg: dict[str, Any]):
-    from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor
+    from stable_baselines3.common.vec_env import VecEnvWrapper, VecFrameStack, VecMonitor
 
     from slosh_gym.envs.sb3 import make_sb3_vec_env
 
@@ -184,6 +184,8 @@ def _make_vec(cfg: dict[str, Any]):
     rs = cfg["reward_shaping"]
     if float(rs.get("precision_weight", 0.0)) > 0.0 or float(rs.get("progress_weight", 0.0)) > 0.0:
         venv = ShapedReward(venv, cfg["reward_shaping"])
+    if int(cfg["observation_history"]) > 1:  # above action repeat: one stacked frame per decision
+        venv = VecFrameStack(venv, n_stack=int(cfg["observation_history"]))
     return venv
 
 
@@ -221,7 +223,14 @@ def _new_model(cfg: dict[str, Any], venv: Any, out: Path, verbose: int) -> Any:
     pp = cfg["ppo"]
     act = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}[pp["activation"]]
     policy_kwargs = {"net_arch": list(pp["net_arch"]), "activation_fn": act, "log_std_init": pp["log_std_init"]}
-    return PPO("MlpPolicy", venv, learning_rate=_learning_rate(pp), n_steps=pp["n_steps"],
+    policy: Any = "MlpPolicy"
+    if cfg["asymmetric_critic"]:
+        from agents.asymmetric import AsymmetricActorCriticPolicy, privileged_components
+
+        policy = AsymmetricActorCriticPolicy
+        layout = venv.get_attr("model")[0].observation
+        policy_kwargs["privileged"] = privileged_components(layout, int(cfg["observation_history"]))
+    return PPO(policy, venv, learning_rate=_learning_rate(pp), n_steps=pp["n_steps"],
                batch_size=pp["batch_size"], n_epochs=pp["n_epochs"], gamma=pp["gamma"], gae_lambda=pp["gae_lambda"],
                clip_range=pp["clip_range"], ent_coef=pp["ent_coef"], vf_coef=pp["vf_coef"],
                max_grad_norm=pp["max_grad_norm"], target_kl=pp["target_kl"], policy_kwargs=policy_kwargs,

@@ -21,7 +21,7 @@ def test_onnx_actions_match_sb3_deterministic_actions_on_recorded_observations(n
     policy = PPOPolicy.load(name)
     path = export_onnx(name, tmp_path / f"{name}.onnx")
     env_id, env_kwargs = model_env(name)
-    obs = recorded_observations(policy, env_id, env_kwargs, num_envs=4, steps=32, seed=3)
+    obs = recorded_observations(policy, env_id, env_kwargs, num_envs=4, decisions=32, seed=3)
     assert obs.shape[0] == 128
     assert max_difference(path, policy, obs) <= 1e-5
     far = obs * 50.0  # beyond VecNormalize's clip_obs and the action bounds: both clippings are baked in
