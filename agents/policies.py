@@ -241,8 +241,9 @@ class PPOPolicy(Policy):
         obs_space, act_space = env.single_observation_space, env.single_action_space
         if not _same_box(self.model.observation_space, self.input_space(obs_space)):
             stacked = f" x observation_history {self.observation_history}" if self.observation_history > 1 else ""
+            kwargs = f" with env_kwargs {self.trained.env_kwargs}" if self.trained is not None else ""
             problems.append(f"observation space {_space_text(obs_space)}{stacked} (trained on "
-                            f"{_space_text(self.model.observation_space)})")
+                            f"{_space_text(self.model.observation_space)}{kwargs})")
         if not _same_box(self.model.action_space, act_space):
             problems.append(f"action space {_space_text(act_space)} (trained on "
                             f"{_space_text(self.model.action_space)})")

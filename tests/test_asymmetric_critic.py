@@ -94,6 +94,22 @@ def test_evaluate_command_runs_an_asymmetric_model(run: Path, tmp_path: Path) ->
     assert json.loads((tmp_path / "summary.json").read_text())["policies"]["final"]["episodes"] == 2
 
 
+def test_an_env_without_the_privileged_entry_is_refused_naming_the_training_kwargs(run: Path) -> None:
+    env = make_batch(ENV_ID, 1, {"max_episode_steps": 30})
+    with pytest.raises(ValueError, match=r"observation space Box\(\d+,\) x observation_history 2 \(trained on "
+                                         r"Box\(\d+,\) with env_kwargs \{'observe_slosh': True"):
+        PPOPolicy.load(run / "final").check_env(env, ENV_ID)
+    env.close()
+
+
+def test_resume_continues_an_asymmetric_run(run: Path, tmp_path: Path) -> None:
+    ckpt = next((run / "checkpoints").glob("ppo_*_steps.zip"))
+    steps = int(ckpt.stem.split("_")[1])
+    out = train(CONFIG, total_timesteps=steps + 256, output_dir=tmp_path, resume=ckpt, progress_bar=False)
+    assert json.loads((out / "run_info.json").read_text())["timesteps"] >= steps + 256
+    assert isinstance(PPOPolicy.load(out / "final").model.policy, AsymmetricActorCriticPolicy)
+
+
 def test_onnx_actor_ignores_the_privileged_components(run: Path, fresh, tmp_path: Path) -> None:
     ort = pytest.importorskip("onnxruntime", reason="the 'onnx' extra (onnx, onnxruntime) is not installed")
     from agents.onnx_export import export_onnx, max_difference

@@ -31,7 +31,9 @@ def _tiny(**fields: Any) -> dict[str, Any]:
 @pytest.fixture(scope="module")
 def run(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("history")
-    return train(_tiny(observation_history=HISTORY), total_timesteps=2048, output_dir=out, progress_bar=False)
+    periodic = {"freq": 1024, "episodes": 2, "seed": 900, "env_kwargs": None}
+    return train(_tiny(observation_history=HISTORY, eval=periodic), total_timesteps=2048, output_dir=out,
+                 progress_bar=False)
 
 
 def test_policy_inputs_are_the_stack_vecframestack_trained_on() -> None:
@@ -65,6 +67,11 @@ def test_policy_inputs_are_the_stack_vecframestack_trained_on() -> None:
     assert step == 24
     env.close()
     venv.close()
+
+
+def test_the_periodic_evaluation_feeds_the_stack(run: Path) -> None:
+    rows = (run / "evaluations.csv").read_text().splitlines()
+    assert len(rows) >= 3 and json.loads((run / "best" / "eval.json").read_text())["seeds"] == [900, 901]
 
 
 def test_normalisation_statistics_and_the_model_cover_the_stacked_vector(run: Path) -> None:
