@@ -229,7 +229,8 @@ def check_run_config(cfg: Mapping[str, Any]) -> dict[str, Any]:
                           f"angle ({' or '.join(PROGRESS_ERRORS)}; it observes {list(observed.names)})", progress)
     if out["asymmetric_critic"] and not any(e.privileged and e.size for e in observed.entries):
         raise field_error("asymmetric_critic", f"needs a privileged observation entry for the critic: set env_kwargs "
-                          f"observe_slosh: true (the env observes {list(observed.names)})", True)
+                          f"observe_slosh: true, on a spacecraft with slosh masses (the env observes "
+                          f"{list(observed.names)})", True)
     if out["eval"]["env_kwargs"] is not None:
         _check_env("eval.env_kwargs", out["env_id"], out["eval"]["env_kwargs"])
     return out
