@@ -31,8 +31,7 @@ from slosh_gym.envs.observation import ObservationLayout
 def privileged_components(layout: ObservationLayout, history: int = 1) -> list[int]:
     """Indices of the privileged entries' components in an observation of ``layout``, or in
     ``history`` of them concatenated oldest first (``observation_history``, as VecFrameStack)."""
-    one = [i for e in layout.entries if e.privileged for i in range(layout.offsets[e.name], layout.offsets[e.name]
-                                                                       + e.size)]
+    one = [i for e in layout.entries if e.privileged for i in range(layout.size)[layout.slice(e.name)]]
     return [k * layout.size + i for k in range(history) for i in one]
 
 
