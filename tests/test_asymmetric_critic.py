@@ -144,3 +144,8 @@ def test_the_rllib_engine_refuses_an_asymmetric_critic() -> None:
 
     with pytest.raises(ValueError, match=r"asymmetric_critic: not supported by engine rllib \(must be false\)"):
         check_rllib_config({**load_run_config("test_tiny_rllib"), "asymmetric_critic": True})
+
+
+def test_the_documented_pilot_config_gives_the_critic_the_slosh_entry() -> None:
+    cfg = load_run_config("thrust_steering_ppo_asymmetric")
+    assert cfg["asymmetric_critic"] and cfg["env_kwargs"]["observe_slosh"] and cfg["observation_history"] == 1

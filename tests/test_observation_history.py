@@ -130,3 +130,8 @@ def test_the_rllib_engine_refuses_a_history() -> None:
     check_rllib_config(cfg)
     with pytest.raises(ValueError, match=r"observation_history: not supported by engine rllib \(must be 1\)"):
         check_rllib_config({**cfg, "observation_history": 2})
+
+
+def test_the_documented_pilot_config_stacks_four_decisions() -> None:
+    cfg = load_run_config("thrust_steering_ppo_history")
+    assert cfg["observation_history"] == 4 and not cfg["asymmetric_critic"]
