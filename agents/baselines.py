@@ -50,6 +50,7 @@ DEFAULT_GAINS = {"K": 120.0, "P": 350.0, "max_torque": None, "gyroscopic": True,
                  "thruster_max_torque": None,
                  # thrust tasks (agents.thrust_baseline): engine torque feed-forward, input shaping
                  "feedforward": False, "shaper": "none", "shaper_frequency_scale": 1.0,
+                 "rate_feedforward": True,  # track the guidance's commanded rate where the task observes it
                  # Pointing (agents.slew): rate-limited eigenaxis slew, bang-coast-bang
                  "slew_rate_deg_s": None, "slew_accel_fraction": 0.5}
 

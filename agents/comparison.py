@@ -37,6 +37,8 @@ HEADLINE_METRICS = {
     "SloshGym/Burn-v0": ("delta_v_direction_error_deg", "rms_error_deg", "final_error_deg", "propellant_used_kg"),
     "SloshGym/ThrustSteering-v0": ("manoeuvre_settling_time_s", "manoeuvre_residual_error_deg", "final_error_deg",
                                    "propellant_used_kg"),
+    "SloshGym/PitchProgram-v0": ("programme_rms_error_deg", "programme_peak_error_deg", "final_error_deg",
+                                 "propellant_used_kg"),
 }
 DEFAULT_METRICS = ("settling_time_s", "rms_error_deg", "final_error_deg", "propellant_used_kg")
 

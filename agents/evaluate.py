@@ -8,7 +8,8 @@ settling time (the time after which the error stays <= the tolerance; NaN if it 
 success (final error <= 1 deg and final rate <= 0.05 deg/s, not terminated), propellant used,
 peak slosh angle, peak rate; for Burn-v0 also delta-V achieved and its direction error; for
 ThrustSteering-v0 the headline metrics per manoeuvre (``agents.manoeuvres``: settling time
-after each commanded step, residual error before the next) and their means.
+after each commanded step, residual error before the next) and their means; for
+PitchProgram-v0 also the programme's RMS and peak thrust-axis error while it runs.
 ``summary.csv``/``summary.json`` aggregate them per policy; ``episode_<policy>_seed<s>.png``
 show chosen episodes, ``comparison.png`` the policies side by side.
 
@@ -46,6 +47,8 @@ SUMMARY_COLUMNS = [
     ("median_manoeuvre_settling_time_s", "manoeuvre settling [s]", "{:.1f}"),
     ("manoeuvre_settled_fraction", "manoeuvres settled", "{:.0%}"),
     ("mean_manoeuvre_residual_error_deg", "residual err [deg]", "{:.3f}"),
+    ("mean_programme_rms_error_deg", "programme RMS err [deg]", "{:.3f}"),
+    ("mean_programme_peak_error_deg", "programme peak err [deg]", "{:.3f}"),
 ]
 
 

@@ -18,7 +18,7 @@ import numpy as np
 from gymnasium.vector import AutoresetMode
 
 import slosh_gym  # noqa: F401  (registers the environments)
-from agents.manoeuvres import manoeuvre_metrics
+from agents.manoeuvres import PROGRAMME_METRICS, is_programme, manoeuvre_metrics, programme_metrics
 from slosh_gym.config import check_int
 from slosh_gym.envs.vector import SloshVectorEnv
 
@@ -95,6 +95,7 @@ def _run_batch(policy: Any, env_id: str, seeds: list[int], env_kwargs: dict[str,
     dt = task.control_period
     diagnostics = env.model.reset_keys
     steering = "manoeuvre" in diagnostics
+    programme = is_programme(task)
     tol = settle_tol_deg if settle_tol_deg is not None else success["error_deg"]
     obs, info = env.reset(seed=seeds)
     policy.reset(env)
@@ -186,6 +187,8 @@ def _run_batch(policy: Any, env_id: str, seeds: list[int], env_kwargs: dict[str,
             row[key] = float(final[key][i])
         if steering:
             row.update(_manoeuvre_row(*manoeuvre_metrics(e, MN[:T, i], dt, tol)))
+        if programme:
+            row.update(programme_metrics(e, MN[:T, i]))
         metrics.append(row)
         if record:
             trajs.append(Trajectory(seed=int(seed), time=np.arange(T) * dt, attitude_error_deg=e, rate_deg_s=rt,
@@ -213,7 +216,7 @@ def summarize(metrics: list[dict[str, Any]]) -> dict[str, float]:
     out["success_rate"] = float(np.mean([m["success"] for m in metrics]))
     for key in ("return", "final_error_deg", "rms_error_deg", "final_rate_deg_s", "propellant_used_kg",
                 "peak_slosh_deg", "peak_rate_deg_s", "delta_v_achieved", "delta_v_direction_error_deg",
-                "manoeuvre_residual_error_deg"):
+                "manoeuvre_residual_error_deg", *PROGRAMME_METRICS):
         if key in metrics[0]:
             out[f"mean_{key}"] = float(np.mean([m[key] for m in metrics]))
     out["median_final_error_deg"] = float(np.median([m["final_error_deg"] for m in metrics]))

@@ -1,5 +1,6 @@
 """The thrust tasks' strongest classical baseline: MRP-PD + main-engine torque feed-forward +
-ZV/ZVD input shaping at the slosh frequency + RCS allocation (``agents.baselines``).
+ZV/ZVD input shaping at the slosh frequency + rate feed-forward of the guidance's commanded
+rate + RCS allocation (``agents.baselines``).
 
 Feed-forward: the engine's torque about the centre of mass, computed from the observed fuel
 state (``fuel``: each tank's fill fraction) with the nominal spacecraft (slosh masses at rest
@@ -14,7 +15,15 @@ d_ref = normalise(sum_k A_k d_E(t - t_k)); before the reset the command is where
 axis pointed at the reset. The shaper is tuned to the heaviest pendulum's mode for the current
 fill and acceleration, omega = scale * sqrt(a / l) with a = F_engine / m(fuel) and its damping
 ratio c / (2 m omega) (gains ``shaper``: none | zv | zvd, ``shaper_frequency_scale``). A
-rigid vehicle (no pendulums) is not shaped. No notch filter is offered: the slosh modes these
+rigid vehicle (no pendulums) is not shaped.
+
+Rate feed-forward (gain ``rate_feedforward``, on by default; a task that observes
+``commanded_rate``, e.g. PitchProgram-v0): the PD law damps the rate error omega - omega_ref
+instead of omega, with omega_ref the guidance's commanded rate shaped by the same impulses as
+the direction (kept in E likewise, zero before the reset): omega_ref = sum_k A_k w_E(t - t_k);
+and the torque I alpha_ref (nominal inertia) of its change over the last control period,
+alpha_ref = (omega_ref(t) - omega_ref(t - dt)) / dt, turns the vehicle at the new rate within
+one period. Without them a PD law lags a ramp by P / K times its rate. No notch filter is offered: the slosh modes these
 tasks are built around sit inside the attitude loop's bandwidth, where a notch removes the
 loop's phase margin.
 """
@@ -73,6 +82,7 @@ class ShapedThrustBaseline(MRPFeedback):
                 total[i] += x0[self._i_pend[j]]
         self._share = np.array([x0[self._i_pend[j]] / total[i] if i >= 0 else 0.0
                                 for j, i in enumerate(self._pend_tank)])
+        self.rate_feedforward = bool(self.gains["rate_feedforward"]) and "commanded_rate" in self.observation.names
         self.mode_pendulum = None
         if sc.pendulums and self.gains["shaper"] != "none":
             j = int(np.argmax([pc.mass for pc in sc.pendulums]))
@@ -98,12 +108,14 @@ class ShapedThrustBaseline(MRPFeedback):
         return float(out[0]), out[1:4].copy()
 
     def feedforward(self, obs: np.ndarray) -> np.ndarray:
-        """(n, 3) -(engine torque about the CoM of the observed fuel state) [N m], if enabled."""
+        """(n, 3) [N m] -(engine torque about the CoM of the observed fuel state), if enabled, plus
+        I alpha_ref with rate feed-forward (set by ``error_mrp``)."""
+        turn = self._accel_ref_b @ self.inertia.T if self.rate_feedforward else np.zeros((obs.shape[0], 3))
         if not self.gains["feedforward"]:
-            return super().feedforward(obs)
+            return turn
         fuel = self.observation.read(obs, "fuel")
         coms = np.array([self.mass_and_com(f)[1] for f in fuel])
-        return -np.cross(self.engine_r - coms, self.engine_force)
+        return turn - np.cross(self.engine_r - coms, self.engine_force)
 
     # ---- the shaped reference ---------------------------------------------------------------
     def shaper(self, fuel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -120,33 +132,47 @@ class ShapedThrustBaseline(MRPFeedback):
         return amp, np.round(times / self.dt).astype(np.int64)
 
     def _track(self, obs: np.ndarray) -> np.ndarray:
-        """Record this step's commanded direction in E; return the body-frame rotations [E B]."""
+        """Record this step's commanded direction (and commanded rate) in E; return the body-frame
+        rotations [E B]."""
         n = obs.shape[0]
         steps = self.episode_steps()
         omega = self.observation.read(obs, "rate")
         if self._n != n:
             self._n, self._R = n, np.tile(np.eye(3), (n, 1, 1))
-            self._hist, self._omega = np.zeros((n, 64, 3)), omega.copy()
+            self._hist, self._rate_hist, self._omega = np.zeros((n, 64, 3)), np.zeros((n, 64, 3)), omega.copy()
         fresh = steps == 0
         self._R = np.where(fresh[:, None, None], np.eye(3),
                            self._R @ rotation(0.5 * (self._omega + omega), self.dt))
         self._omega = omega.copy()
         if steps.max() >= self._hist.shape[1]:
             self._hist = np.concatenate([self._hist, np.zeros_like(self._hist)], axis=1)
+            self._rate_hist = np.concatenate([self._rate_hist, np.zeros_like(self._rate_hist)], axis=1)
         d = self.observation.read(obs, "commanded_direction")
         self._hist[np.arange(n), steps] = np.einsum("nij,nj->ni", self._R, d)
+        if self.rate_feedforward:
+            w = self.observation.read(obs, "commanded_rate")
+            self._rate_hist[np.arange(n), steps] = np.einsum("nij,nj->ni", self._R, w)
         self._steps = steps
         return self._R
 
     def error_mrp(self, obs: np.ndarray) -> np.ndarray:
-        """(n, 3) MRP error from the thrust axis to the shaped commanded direction."""
+        """(n, 3) MRP error from the thrust axis to the shaped commanded direction; also shapes the
+        commanded rate for ``rate_reference`` (``torque`` calls this first, once per step)."""
         R = self._track(obs)
         fuel = self.observation.read(obs, "fuel")
-        ref = np.zeros((obs.shape[0], 3))
+        ref, rate, change = (np.zeros((obs.shape[0], 3)) for _ in range(3))
         for i, k in enumerate(self._steps):
             amp, delay = self.shaper(fuel[i])
             past = k - delay
-            d = np.where((past >= 0)[:, None], self._hist[i, np.maximum(past, 0)], self.burn_axis)
-            ref[i] = amp @ d
-        ref_b = np.einsum("nji,nj->ni", R, ref)  # [B E] = [E B]^T
-        return axis_error_mrp(ref_b, self.burn_axis)
+            before = (past < 0)[:, None]
+            ref[i] = amp @ np.where(before, self.burn_axis, self._hist[i, np.maximum(past, 0)])
+            rate[i] = amp @ np.where(before, 0.0, self._rate_hist[i, np.maximum(past, 0)])
+            change[i] = rate[i] - amp @ np.where((past < 1)[:, None], 0.0, self._rate_hist[i, np.maximum(past - 1, 0)])
+        # [B E] = [E B]^T
+        self._rate_ref_b = np.einsum("nji,nj->ni", R, rate)
+        self._accel_ref_b = np.einsum("nji,nj->ni", R, change) / self.dt
+        return axis_error_mrp(np.einsum("nji,nj->ni", R, ref), self.burn_axis)
+
+    def rate_reference(self, obs: np.ndarray) -> np.ndarray:
+        """(n, 3) the shaped commanded rate in B [rad/s] (zero without rate feed-forward)."""
+        return self._rate_ref_b

@@ -12,10 +12,11 @@ from gymnasium.error import ResetNeeded
 from slosh_gym.envs.burn import BurnEnv
 from slosh_gym.envs.guards import ResetNeededError
 from slosh_gym.envs.pointing import PointingEnv
+from slosh_gym.envs.pitch_program import PitchProgramEnv
 from slosh_gym.envs.steering import ThrustSteeringEnv
 
 
-@pytest.mark.parametrize("env_class", [PointingEnv, BurnEnv, ThrustSteeringEnv])
+@pytest.mark.parametrize("env_class", [PointingEnv, BurnEnv, ThrustSteeringEnv, PitchProgramEnv])
 def test_raw_env_step_before_reset_raises_reset_needed(env_class: type) -> None:
     env = env_class()
     with pytest.raises(ResetNeededError, match=r"call reset\(\) before the first step\(\)"):

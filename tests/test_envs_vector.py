@@ -18,6 +18,8 @@ N = 5
 # (Pointing) or completes its burn at the time limit, both flags set (Burn)
 POINTING = {"max_torque": 20.0, "max_rate_deg_s": 1.0, "action_mode": "both"}
 BURN = {"burn": {"duration": 2.0}, "max_torque": 20.0, "max_rate_deg_s": 1.0}
+PITCH = {"burn": {"duration": 2.0}, "max_rate_deg_s": 1.0,
+         "steering": {"manoeuvres": [{"time": 0.4, "angle_deg": 10.0, "duration": 1.0}]}}
 
 
 def assert_same(a: Any, b: Any, path: str = "") -> None:
@@ -52,7 +54,8 @@ def random_actions(envs: gym.vector.VectorEnv, count: int, seed: int = 0) -> lis
 
 @pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
 @pytest.mark.parametrize("env_id,kwargs,steps", [("SloshGym/Pointing-v0", POINTING, 12),
-                                                 ("SloshGym/Burn-v0", BURN, 10)])
+                                                 ("SloshGym/Burn-v0", BURN, 10),
+                                                 ("SloshGym/PitchProgram-v0", PITCH, 10)])
 def test_native_vector_env_equals_sync_vector_env_across_autoresets(env_id: str, kwargs: dict, steps: int,
                                                                     mode: AutoresetMode) -> None:
     native, single = native_and_sync(env_id, kwargs, steps, mode)
@@ -69,7 +72,7 @@ def test_native_vector_env_equals_sync_vector_env_across_autoresets(env_id: str,
         if "termination" in info:
             reasons |= set(info["termination"][info["_termination"]])
     assert ends["terminated"] >= 3 and ends["truncated"] >= 3, ends
-    assert "rate_limit" in reasons and ("burn_complete" in reasons) == (env_id == "SloshGym/Burn-v0"), reasons
+    assert "rate_limit" in reasons and ("burn_complete" in reasons) == (env_id != "SloshGym/Pointing-v0"), reasons
 
 
 def test_disabled_autoreset_resets_by_mask_like_sync_vector_env() -> None:

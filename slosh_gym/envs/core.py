@@ -174,6 +174,7 @@ class TaskModel:
         for k, m in enumerate(manoeuvres):
             tc["manoeuvre_step"][0, k] = round(m.time / task.control_period)
             tc["manoeuvre_angle"][0, k] = m.angle_deg * DEG
+            tc["manoeuvre_ramp"][0, k] = round(m.duration / task.control_period)
         write_desaturation(tc, task.desaturation, self.spacecraft_config, self.engine)
         self.observation.write_offsets(tc)
         return tc

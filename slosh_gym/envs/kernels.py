@@ -79,6 +79,7 @@ TERMINATIONS = ("", "rate_limit", "propellant_exhausted", "burn_complete")
 OBSERVABLES = (
     "attitude_error",  # (3) sigma_BR, MRP of B relative to the target R (short rotation)
     "commanded_direction",  # (3) commanded thrust direction in B, unit vector
+    "commanded_rate",  # (3) the guidance's angular rate of the commanded direction in B / max_rate, clipped
     "rate",  # (3) omega_BN_B / max_rate, clipped
     "fuel",  # (T) per tank: (its propellant + its slosh masses) / capacity
     "burn_remaining",  # (1) burn time remaining / duration
@@ -111,9 +112,10 @@ TASK = np.dtype([
     ("wheel_u", np.int64, MAX_WHEELS),  # index in u of wheel k's motor torque
     ("wheel_torque_max", np.float64, MAX_WHEELS),  # [N m] its torque for action 1
     ("burn_steps", np.int64),  # env steps of the burn, 0 for none
-    ("n_manoeuvres", np.int64),  # steps of the commanded direction (at most MAX_MANOEUVRES)
+    ("n_manoeuvres", np.int64),  # steps or ramps of the commanded direction (at most MAX_MANOEUVRES)
     ("manoeuvre_step", np.int64, MAX_MANOEUVRES),  # env step at which manoeuvre k starts
     ("manoeuvre_angle", np.float64, MAX_MANOEUVRES),  # [rad] its turn about ep.turn_axis_N
+    ("manoeuvre_ramp", np.int64, MAX_MANOEUVRES),  # env steps of its constant-rate ramp, 0: a step
     # momentum desaturation (slosh_gym.envs.desaturation; the wheels are the n_wheels above)
     ("desaturation", np.int64),  # 1: on
     ("desat_start", np.float64),  # wheel speed fraction that starts it
@@ -327,17 +329,34 @@ def desaturate(p, ip, x, u, ep, tc):
 
 @inline
 def commanded_direction(t, ep):
-    """The commanded direction in N now, and the number of manoeuvres started."""
+    """The commanded direction in N now, and the number of manoeuvres started. Manoeuvre k turns
+    it by its angle at its step, or over its ramp by angle * min((step - start) / ramp, 1)."""
     angle = 0.0
     started = 0
     for k in range(t.n_manoeuvres):
         if ep.step >= t.manoeuvre_step[k]:
-            angle += t.manoeuvre_angle[k]
+            n = t.manoeuvre_ramp[k]
+            if n == 0:
+                angle += t.manoeuvre_angle[k]
+            else:
+                angle += t.manoeuvre_angle[k] * min((ep.step - t.manoeuvre_step[k]) / n, 1.0)
             started += 1
     d = v.load3(ep.d_N, 0)
     if started == 0:
         return d, started
     return rotate_about(v.load3(ep.turn_axis_N, 0), angle, d), started
+
+
+@inline
+def commanded_rate(t, ep):
+    """The guidance's angular rate of the commanded direction in N [rad/s] over the coming
+    control period: angle / (ramp period) about ep.turn_axis_N for each ramp under way."""
+    rate = 0.0
+    for k in range(t.n_manoeuvres):
+        n = t.manoeuvre_ramp[k]
+        if n > 0 and t.manoeuvre_step[k] <= ep.step < t.manoeuvre_step[k] + n:
+            rate += t.manoeuvre_angle[k] / (n * t.period)
+    return v.scale(rate, v.load3(ep.turn_axis_N, 0))
 
 
 @inline
@@ -442,6 +461,10 @@ def evaluate(p, ip, x, u, ep, a, tc, agent_thr, rest, obs, out, slosh):
     q_bn = mrp_to_quat(v.load3(x, X_SIGMA_BN))
     d_n, started = commanded_direction(t, ep)
     angle = steering_error(t, ep, q_bn, d_n, obs)
+    if t.o_commanded_rate >= 0:
+        rate_b = quat_rotate(quat_conj(q_bn), commanded_rate(t, ep))
+        for k in range(3):
+            obs[t.o_commanded_rate + k] = clip(rate_b[k] / t.max_rate, -1.0, 1.0)
     if t.o_rate >= 0:
         for k in range(3):
             obs[t.o_rate + k] = clip(omega[k] / t.max_rate, -1.0, 1.0)

@@ -90,15 +90,16 @@ class BurnConfig:
 
 @dataclass(frozen=True)
 class Manoeuvre:
-    """One step of the commanded thrust direction."""
+    """One step (``duration`` 0) or constant-rate ramp of the commanded thrust direction."""
 
     time: float  # [s] from the reset, a whole number of control periods
     angle_deg: float  # turn of the commanded direction about the episode's turn axis
+    duration: float = 0.0  # [s] of the ramp, a whole number of control periods; 0: a step at time
 
 
 @dataclass(frozen=True)
 class SteeringConfig:
-    """The commanded-direction profile of SloshGym/ThrustSteering-v0."""
+    """The commanded-direction profile of SloshGym/ThrustSteering-v0 and SloshGym/PitchProgram-v0."""
 
     manoeuvres: tuple[Manoeuvre, ...]  # in time order
 
@@ -275,9 +276,9 @@ def _parse_desaturation(d: Any) -> DesaturationConfig:
                               wheel_torque_fraction=share)
 
 
-def _multiple(path: str, value: float, unit: float, unit_name: str) -> None:
+def _multiple(path: str, value: float, unit: float, unit_name: str, allow_zero: bool = False) -> None:
     n = value / unit
-    if abs(n - round(n)) > 1e-9 * max(1.0, n) or round(n) < 1:
+    if abs(n - round(n)) > 1e-9 * max(1.0, n) or round(n) < (0 if allow_zero else 1):
         raise field_error(path, f"must be a whole multiple of {unit_name} ({unit})", value)
 
 
@@ -304,14 +305,23 @@ def _parse_steering(d: Any, control_period: float, burn: BurnConfig | None) -> S
     names = set(Manoeuvre.__dataclass_fields__)
     for k, item in enumerate(items):
         path = f"task.steering.manoeuvres[{k}]"
-        m = check_keys(path, item, names, names)
+        m = check_keys(path, item, names, names - {"duration"})
         time = check_positive(f"{path}.time", m["time"])
         _multiple(f"{path}.time", time, control_period, "control_period")
         if out and time <= out[-1].time:
             raise field_error(f"{path}.time", f"must be later than the manoeuvre before ({out[-1].time})", time)
+        if out and time < out[-1].time + out[-1].duration:
+            raise field_error(f"{path}.time", f"must not start before the ramp before ends "
+                              f"({out[-1].time + out[-1].duration})", time)
         if burn is not None and time >= burn.duration:
             raise field_error(f"{path}.time", f"must be before the end of the burn ({burn.duration})", time)
-        out.append(Manoeuvre(time=time, angle_deg=_between(f"{path}.angle_deg", m["angle_deg"], -90.0, 90.0)))
+        duration = check_non_negative(f"{path}.duration", m.get("duration", 0.0))
+        _multiple(f"{path}.duration", duration, control_period, "control_period", allow_zero=True)
+        if burn is not None and time + duration >= burn.duration:
+            raise field_error(f"{path}.duration", f"must end the ramp before the end of the burn ({burn.duration}) "
+                              f"from time {time}", duration)
+        out.append(Manoeuvre(time=time, angle_deg=_between(f"{path}.angle_deg", m["angle_deg"], -90.0, 90.0),
+                             duration=duration))
     return SteeringConfig(manoeuvres=tuple(out))
 
 

@@ -1,0 +1,144 @@
+"""SloshGym/PitchProgram-v0: follow a guidance pitch programme (constant-rate turns of the
+commanded thrust direction) while the main engine fires and the propellant sloshes."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from slosh_gym.envs import burn, kernels
+from slosh_gym.envs.core import DIAGNOSTICS, SloshEnv, TaskModel, TaskSpec
+from slosh_gym.envs.observation import Entry, rate_entry
+from slosh_gym.envs.vector import SloshVectorEnv
+
+
+def observation(m: TaskModel) -> Sequence[Entry]:
+    """PitchProgram-v0's observation table: Burn-v0's with the guidance's commanded rate after
+    the commanded direction."""
+    rate = rate_entry(m.task)
+    commanded_rate = Entry("commanded_rate", 3, -1.0, 1.0, rate.scale,
+                           "the guidance's angular rate of the commanded direction in B / max_rate, clipped [rad/s]")
+    first, *rest = burn.observation(m)
+    return (first, commanded_rate, *rest)
+
+
+SPEC = TaskSpec(env_id="SloshGym/PitchProgram-v0", default_task="pitch_program", target=kernels.THRUST_AXIS,
+                burn=True, steering=True, observation=observation,
+                diagnostics=(*DIAGNOSTICS, "delta_v_achieved", "manoeuvre"))
+
+
+class PitchProgramEnv(SloshEnv):
+    """
+    ## Description
+
+    A kick stage flying a guidance pitch programme during its burn. The main engine
+    (`task.burn.engine`, default the 150 N `main_engine` of the `kick_stage` preset, along
+    +b3) fires for the whole episode (`task.burn.duration`, default 60 s) while the commanded
+    thrust direction turns continuously, in constant-rate segments like a launcher's pitch
+    programme (`task.steering.manoeuvres` with a `duration`): 15 deg at 0.75 deg/s from
+    t = 5 s, 5 deg at 0.5 deg/s from t = 25 s, then back by 10 deg at 1 deg/s from t = 40 s
+    (a reversal) and a hold to the end of the burn, all about one axis normal to the initial
+    direction (drawn at every reset). The agent follows with its 12 RCS thrusters; the
+    guidance's commanded rate is observed, as a flight computer has its guidance's rate.
+
+    The thrust acceleration a = F / m gives each slosh pendulum a restoring force, so it is an
+    oscillator of angular frequency sqrt(a / l): for the default spacecraft 150 N / 1940.5 kg
+    = 0.0773 m/s^2 and the first-mode rod l = 0.331 m give sqrt(a / l) = 0.48 rad/s (a 13 s
+    period), inside the bandwidth an RCS loop needs to track the programme. Each change of the
+    commanded rate is a step of angular acceleration of the tracking vehicle, which swings the
+    pendulum (18 % of the vehicle's mass, hinged 1.2 m ahead of the CoM), and its swing pushes
+    the thrust axis off the programme while the programme runs.
+
+    ## Dynamics
+
+    As `ThrustSteeringEnv`: the physics core (`slosh_gym.dynamics`), RK4 at `integrator_dt`
+    (default 0.2 s), inputs held over each `control_period` (default 0.2 s), no gravity; the
+    engine at `task.burn.throttle` for the whole episode, its propellant and the RCS's leaving
+    the one tank, which drains the slosh mass with it.
+
+    ## Action Space
+
+    As `ThrustSteeringEnv`: `Box(-1, 1, (12,), float32)`, one component per RCS thruster
+    (`thrusters: "rcs_*"`), throttle = max(a_k, 0) (`thruster_action: positive`, action 0 is
+    off). Actions outside [-1, 1] are clipped; NaN or infinite components raise `ValueError`.
+
+    ## Observation Space
+
+    `Burn-v0`'s table with `commanded_rate` after `commanded_direction`
+    (`env.unwrapped.model.observation`; read entries by name with `.read(obs, name)`),
+    default 23 components with T = 1 tank, A = 12 thrusters:
+
+    | entry                 | size | observation                                               | range  |
+    |-----------------------|------|-----------------------------------------------------------|--------|
+    | `commanded_direction` | 3    | the current commanded thrust direction in B, unit vector  | [-1, 1] |
+    | `commanded_rate`      | 3    | the guidance's angular rate of that direction over the coming control period, in B, / max_rate, clipped (zero outside the ramps) | [-1, 1] |
+    | `rate`                | 3    | omega_BN_B / max_rate (`max_rate_deg_s`, default 5 deg/s), clipped | [-1, 1] |
+    | `fuel`                | T    | per tank: (its propellant + its slosh masses) / capacity  | [0, 1] |
+    | `burn_remaining`      | 1    | burn time remaining / duration                            | [0, 1] |
+    | `previous_action`     | A    | previous action, clipped (zeros after a reset)            | [-1, 1] |
+    | `slosh`               | 6P   | privileged, only with `observe_slosh`: rod direction, rod rate | [-1, 1] |
+
+    Everything but `slosh` is what a flight computer has (attitude and rate from its
+    sensors, the guidance's command and rate, gauged propellant, its own last command).
+
+    ## Rewards
+
+    As `ThrustSteeringEnv`, with theta the angle between the thrust axis and the current
+    commanded direction [rad]:
+
+    *r = w_att (1 - theta / pi) - w_rate (omega / max_rate)^2 - w_effort e - w_prop m
+    + w_prec ln(pi / max(theta, floor)) / ln(pi / floor) + bonus [theta < tolerance]
+    - penalty [unrecoverable]*
+
+    with the same defaults (w_prop 50 per kg of RCS propellant, w_prec 1 with floor
+    0.01 deg, bonus 1 below 0.5 deg). Every term is in `info` (`reward_*`).
+
+    ## Starting State
+
+    As `ThrustSteeringEnv`: the thrust axis within 1 deg of the initial commanded direction,
+    body rates up to 0.05 deg/s, slosh angles up to 2 deg and rates up to 0.2 deg/s, a turn
+    axis uniformly random normal to the initial command; randomised tank fill in [0.7, 0.9]
+    of capacity, slosh mass and rod length within 10 %, damping, hub inertia, hub CoM offset
+    up to 5 mm per axis, thrust within 5 %.
+
+    ## Episode End
+
+    - Termination: the burn is complete (300 steps by default, `"burn_complete"`, no
+      penalty); or, with the penalty, |omega_BN| > max_rate_deg_s (`"rate_limit"`) or the
+      tank is empty (`"propellant_exhausted"`).
+    - Truncation: the time limit of 1000 steps (`max_episode_steps`).
+
+    ## Arguments
+
+    ```python
+    env = gym.make("SloshGym/PitchProgram-v0", render_mode=None, spacecraft=None, task=None, **overrides)
+    ```
+
+    As `ThrustSteeringEnv`; the default task is `pitch_program`
+    (`slosh_gym/configs/tasks/pitch_program.yaml`, based on `thrust_steering`). A task for this
+    env needs a `burn` and a `steering` section: `manoeuvres`, 1 to 8 entries
+    `{time, angle_deg, duration}` in time order: the commanded direction turns by
+    angle_deg * clip((t - time) / duration, 0, 1) (a step at `time` for `duration` 0, the
+    default); times and durations are whole numbers of control periods, a manoeuvre starts no
+    earlier than the ramp before it ends, and each ramp ends before the end of the burn.
+
+    ## Info
+
+    As `ThrustSteeringEnv` (`attitude_error_deg` is theta; `delta_v_achieved`; `manoeuvre`:
+    how many segments of the programme have started). The headline metrics are the
+    programme's tracking error: the RMS and the peak of theta from the start of the first
+    ramp to the end of the burn (`agents.manoeuvres.programme_metrics`). The RMS is the
+    physical one: a thrust-axis error theta wastes the fraction 1 - cos(theta) ~ theta^2 / 2
+    of the thrust, so the programme's steering loss is mean(theta^2) / 2 = RMS^2 / 2.
+
+    ## Version History
+
+    * v0: Initial version.
+    """
+
+    task_spec = SPEC
+
+
+class PitchProgramVectorEnv(SloshVectorEnv):
+    """N ``PitchProgramEnv`` spacecraft in one batch (``gym.make_vec("SloshGym/PitchProgram-v0")``)."""
+
+    task_spec = SPEC
