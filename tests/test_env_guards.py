@@ -11,8 +11,8 @@ from gymnasium.error import ResetNeeded
 
 from slosh_gym.envs.burn import BurnEnv
 from slosh_gym.envs.guards import ResetNeededError
-from slosh_gym.envs.pointing import PointingEnv
 from slosh_gym.envs.pitch_program import PitchProgramEnv
+from slosh_gym.envs.pointing import PointingEnv
 from slosh_gym.envs.steering import ThrustSteeringEnv
 
 

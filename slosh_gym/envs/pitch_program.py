@@ -70,15 +70,16 @@ class PitchProgramEnv(SloshEnv):
     | entry                 | size | observation                                               | range  |
     |-----------------------|------|-----------------------------------------------------------|--------|
     | `commanded_direction` | 3    | the current commanded thrust direction in B, unit vector  | [-1, 1] |
-    | `commanded_rate`      | 3    | the guidance's angular rate of that direction over the coming control period, in B, / max_rate, clipped (zero outside the ramps) | [-1, 1] |
+    | `commanded_rate`      | 3    | the guidance's rate of that direction over the next period, in B, / max_rate, clipped | [-1, 1] |
     | `rate`                | 3    | omega_BN_B / max_rate (`max_rate_deg_s`, default 5 deg/s), clipped | [-1, 1] |
     | `fuel`                | T    | per tank: (its propellant + its slosh masses) / capacity  | [0, 1] |
     | `burn_remaining`      | 1    | burn time remaining / duration                            | [0, 1] |
     | `previous_action`     | A    | previous action, clipped (zeros after a reset)            | [-1, 1] |
     | `slosh`               | 6P   | privileged, only with `observe_slosh`: rod direction, rod rate | [-1, 1] |
 
-    Everything but `slosh` is what a flight computer has (attitude and rate from its
-    sensors, the guidance's command and rate, gauged propellant, its own last command).
+    `commanded_rate` is zero outside the ramps. Everything but `slosh` is what a flight
+    computer has (attitude and rate from its sensors, the guidance's command and rate, gauged
+    propellant, its own last command).
 
     ## Rewards
 
