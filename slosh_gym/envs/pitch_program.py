@@ -70,7 +70,7 @@ class PitchProgramEnv(SloshEnv):
     | entry                 | size | observation                                               | range  |
     |-----------------------|------|-----------------------------------------------------------|--------|
     | `commanded_direction` | 3    | the current commanded thrust direction in B, unit vector  | [-1, 1] |
-    | `commanded_rate`      | 3    | the guidance's rate of that direction over the next period, in B, / max_rate, clipped | [-1, 1] |
+    | `commanded_rate`      | 3    | guidance rate of that direction (next period) in B / max_rate, clipped | [-1, 1] |
     | `rate`                | 3    | omega_BN_B / max_rate (`max_rate_deg_s`, default 5 deg/s), clipped | [-1, 1] |
     | `fuel`                | T    | per tank: (its propellant + its slosh masses) / capacity  | [0, 1] |
     | `burn_remaining`      | 1    | burn time remaining / duration                            | [0, 1] |
