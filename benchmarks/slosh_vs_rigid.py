@@ -1,6 +1,7 @@
 """How much slosh costs the strongest classical baseline, per task (the README's table).
 
-For each task, on the held-out seeds 10000 .. 10000 + N - 1 (the gain search uses 0 .. 9):
+For each task, on the held-out seeds 10000 .. 10000 + N - 1 (the gain search uses 0 .. 9, 0 .. 19
+or 0 .. 39, as each gain file says):
 
 - best vs best: the best baseline tuned for the sloshing vehicle on the sloshing vehicle,
   against the best baseline tuned for the rigid equivalent on the rigid equivalent;
@@ -12,6 +13,7 @@ ratio of means slosh/rigid with a paired bootstrap 95 % CI (agents/stats.py), se
 ``slosh_gym/configs/baselines/``) are the winners of benchmarks/tune_baselines.py.
 
     python benchmarks/slosh_vs_rigid.py --episodes 100
+    python benchmarks/slosh_vs_rigid.py --episodes 100 --env SloshGym/PitchProgram-v0   # one task
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from agents.policies import load_policy
 # task: env id, best baseline on the sloshing vehicle, best on the rigid equivalent
 BEST = {
     "SloshGym/ThrustSteering-v0": ("baseline:mrp_pd_ff", "baseline:mrp_pd_ff@steering_rigid"),
+    "SloshGym/PitchProgram-v0": ("baseline:mrp_pd_ff@pitch_slosh", "baseline:mrp_pd_ff@pitch_rigid"),
     "SloshGym/Burn-v0": ("baseline:mrp_pd_ff_zv@burn_slosh", "baseline:mrp_pd_ff@burn_rigid"),
     "SloshGym/Pointing-v0": ("baseline:eigenaxis_slew", "baseline:eigenaxis_slew@pointing_rigid"),
 }

@@ -9,6 +9,7 @@ inertia I about the CoM (small-angle MRP sigma ~ angle / 4): K = 4 I w_c^2, P = 
 
     python benchmarks/tune_baselines.py steering            # ThrustSteering-v0, kick_stage
     python benchmarks/tune_baselines.py steering --rigid
+    python benchmarks/tune_baselines.py pitch --seeds 20 [--rigid]  # PitchProgram-v0, kick_stage
     python benchmarks/tune_baselines.py burn [--rigid]      # Burn-v0, geo_sat_2000kg
     python benchmarks/tune_baselines.py pointing [--rigid]  # Pointing-v0, geo_sat_2000kg
 
@@ -36,6 +37,13 @@ TASKS: dict[str, dict[str, Any]] = {
         "baselines": {"mrp_pd_ff": {}, "mrp_pd_ff_zv": {"shaper_frequency_scale": (0.9, 1.0, 1.1)},
                       "mrp_pd_ff_zvd": {"shaper_frequency_scale": (1.0,)}},
         "bandwidth": (0.5, 0.7, 0.85, 1.0, 1.2), "damping": (0.8, 1.0),
+        "fixed": {"thruster_max_torque": 140.0, "thrusters": True, "gyroscopic": True},
+    },
+    "pitch": {  # the thrust baselines track the programme's commanded rate (rate feed-forward, on by default)
+        "env_id": "SloshGym/PitchProgram-v0", "kwargs": {},
+        "baselines": {"mrp_pd_ff": {}, "mrp_pd_ff_zv": {"shaper_frequency_scale": (1.0,)},
+                      "mrp_pd_ff_zvd": {"shaper_frequency_scale": (1.0,)}},
+        "bandwidth": (0.5, 0.7, 0.85, 1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0), "damping": (0.8, 1.0),
         "fixed": {"thruster_max_torque": 140.0, "thrusters": True, "gyroscopic": True},
     },
     "burn": {
