@@ -43,7 +43,7 @@ TASKS: dict[str, dict[str, Any]] = {
         "env_id": "SloshGym/PitchProgram-v0", "kwargs": {},
         "baselines": {"mrp_pd_ff": {}, "mrp_pd_ff_zv": {"shaper_frequency_scale": (1.0,)},
                       "mrp_pd_ff_zvd": {"shaper_frequency_scale": (1.0,)}},
-        "bandwidth": (0.5, 0.7, 0.85, 1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0), "damping": (0.8, 1.0),
+        "bandwidth": (0.5, 0.7, 0.85, 1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0), "damping": (0.8, 1.0),
         "fixed": {"thruster_max_torque": 140.0, "thrusters": True, "gyroscopic": True},
     },
     "burn": {

@@ -103,10 +103,9 @@ class PitchProgramEnv(SloshEnv):
 
     ## Episode End
 
-    - Termination: the burn is complete (300 steps by default, `"burn_complete"`, no
-      penalty); or, with the penalty, |omega_BN| > max_rate_deg_s (`"rate_limit"`) or the
-      tank is empty (`"propellant_exhausted"`).
-    - Truncation: the time limit of 1000 steps (`max_episode_steps`).
+    As `ThrustSteeringEnv`: the episode terminates when the burn is complete (300 steps by
+    default, `"burn_complete"`), or with the penalty on a rate beyond max_rate_deg_s or an empty
+    tank; the time limit of 1000 steps truncates it.
 
     ## Arguments
 
