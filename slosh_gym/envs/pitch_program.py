@@ -48,6 +48,17 @@ class PitchProgramEnv(SloshEnv):
     pendulum (18 % of the vehicle's mass, hinged 1.2 m ahead of the CoM), and its swing pushes
     the thrust axis off the programme while the programme runs.
 
+    Measured with the strongest classical baselines (`python benchmarks/slosh_vs_rigid.py --env
+    SloshGym/PitchProgram-v0`, 100 held-out seeds, paired 95 % CI): the best baseline for the
+    sloshing vehicle (`mrp_pd_ff@pitch_slosh`: MRP-PD + engine, rate and angular-acceleration
+    feed-forward, w_c = 4 rad/s; input shaping lags the ramps) against the best for its rigid
+    equivalent (`mrp_pd_ff@pitch_rigid`): programme RMS error x1.03 [1.00, 1.06] (0.0697 /
+    0.0678 deg), peak x1.00 [0.97, 1.03], final error x33.0 [25.6, 41.3]; the same baseline
+    on both: x1.03 [1.00, 1.06], x1.00 [0.97, 1.03], x33.3 [25.8, 41.8]. While the programme
+    runs, the error of both vehicles is the lag after each change of the commanded rate, which
+    the RCS torque bounds; the stiff loop keeps the slosh mass's push small, and what the slosh
+    costs shows after the programme, at the end of the hold.
+
     ## Dynamics
 
     As `ThrustSteeringEnv`: the physics core (`slosh_gym.dynamics`), RK4 at `integrator_dt`
