@@ -11,7 +11,8 @@ def test_every_kind_ships_its_configs() -> None:
     assert {"geo_sat_2000kg", "memo_test_case"} <= set(shipped_configs("spacecraft"))
     assert {"pointing", "pointing_easy", "burn"} <= set(shipped_configs("tasks"))
     assert {"pointing_ppo", "burn_ppo", "test_tiny"} <= set(shipped_configs("training"))
-    assert {"mrp_pd", "mrp_pd_thrusters", "mrp_pd_burn"} <= set(shipped_configs("baselines"))
+    baselines = {"mrp_pd", "mrp_pd_thrusters", "mrp_pd_burn", "pitch_slosh", "pitch_rigid"}
+    assert baselines <= set(shipped_configs("baselines"))
     assert {"pointing_ppo", "burn_ppo"} <= set(shipped_models())
 
 
