@@ -29,6 +29,7 @@ burn:
   duration: 60.0
   throttle: 1.0
 steering:
-  manoeuvres:                       # the commanded direction turns by angle_deg at time (s)
+  manoeuvres:                       # the commanded direction turns by angle_deg at time (s); an optional
+    # duration (s, default 0: a step) makes it a constant-rate ramp (pitch_program.yaml)
     - {time: 10.0, angle_deg: 15.0}
     - {time: 30.0, angle_deg: 15.0}
