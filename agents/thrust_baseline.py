@@ -23,9 +23,10 @@ instead of omega, with omega_ref the guidance's commanded rate shaped by the sam
 the direction (kept in E likewise, zero before the reset): omega_ref = sum_k A_k w_E(t - t_k);
 and the torque I alpha_ref (nominal inertia) of its change over the last control period,
 alpha_ref = (omega_ref(t) - omega_ref(t - dt)) / dt, turns the vehicle at the new rate within
-one period. Without them a PD law lags a ramp by P / K times its rate. No notch filter is offered: the slosh modes these
-tasks are built around sit inside the attitude loop's bandwidth, where a notch removes the
-loop's phase margin.
+one period. Without them a PD law lags a ramp by P / K times its rate.
+
+No notch filter is offered: the slosh modes these tasks are built around sit inside the
+attitude loop's bandwidth, where a notch removes the loop's phase margin.
 """
 
 from __future__ import annotations
