@@ -52,6 +52,8 @@ METRIC_COLUMNS = {
     "delta_v_direction_error_deg": ("mean dV dir err [deg]", "{:.3f}"),
     "manoeuvre_settling_time_s": ("mean manoeuvre settling [s]", "{:.2f}"),
     "manoeuvre_residual_error_deg": ("mean residual err [deg]", "{:.4f}"),
+    "programme_rms_error_deg": ("mean programme RMS err [deg]", "{:.4f}"),
+    "programme_peak_error_deg": ("mean programme peak err [deg]", "{:.3f}"),
 }
 
 

@@ -7,7 +7,7 @@ import pytest
 
 from agents.baselines import make_baseline
 from agents.cli import main
-from agents.comparison import Horizons, metric_values, paired_table, rigid_reference
+from agents.comparison import Horizons, headline_metrics, metric_values, paired_table, rigid_reference
 from agents.stats import paired_ratio
 
 # Burn-v0 on kick_stage, 20 s, the 18 % slosh mass released 30 deg off its rest direction
@@ -35,6 +35,12 @@ def test_paired_ratio_is_the_ratio_of_means_with_an_interval_around_it() -> None
 def test_paired_ratio_rejects_bad_input(a: list[float], b: list[float], message: str) -> None:
     with pytest.raises(ValueError, match=message):
         paired_ratio(a, b)
+
+
+def test_v1_envs_are_judged_on_their_v0_headline_metrics() -> None:
+    assert headline_metrics("SloshGym/Burn-v1")[0] == "delta_v_direction_error_deg"
+    for name in ("Pointing", "Burn"):
+        assert headline_metrics(f"SloshGym/{name}-v1") == headline_metrics(f"SloshGym/{name}-v0")
 
 
 def test_unsettled_episodes_count_their_duration_and_seeds_must_match() -> None:
