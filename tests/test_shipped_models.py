@@ -1,0 +1,45 @@
+"""The shipped PPO models of 5 training seeds: each is its shipped run config at one of its seeds,
+trained from a clean tree, loads by name and does its task on held-out episodes."""
+
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from agents.policies import load_policy
+from agents.rollout import run_episodes
+from agents.run_config import load_run_config
+from slosh_gym.resources import model_path
+
+HELD_OUT = list(range(50_000, 50_008))
+
+
+@pytest.mark.parametrize("name", ["pointing_v1_ppo", "thrust_steering_ppo", "burn_v1_ppo"])
+def test_the_model_is_its_shipped_run_config_at_one_of_its_seeds_from_a_clean_tree(name: str) -> None:
+    used = yaml.safe_load((model_path(name) / "config.yaml").read_text())
+    info = json.loads((model_path(name) / "run_info.json").read_text())
+    assert load_run_config(used) == load_run_config(name, seed=used["seed"], output_dir=used["output_dir"])
+    assert info["git"]["dirty"] is False and info["interrupted"] is False
+    assert info["timesteps"] >= used["total_timesteps"]
+
+
+def test_pointing_v1_held_out_episodes_settle_within_a_hundredth_of_a_degree() -> None:
+    rows, _ = run_episodes(load_policy("pointing_v1_ppo"), "SloshGym/Pointing-v1", HELD_OUT)
+    assert all(r["success"] for r in rows)
+    assert np.median([r["final_error_deg"] for r in rows]) <= 0.01
+
+
+def test_thrust_steering_held_out_steps_settle_to_a_tenth_of_a_degree_within_the_propellant_budget() -> None:
+    env_id = "SloshGym/ThrustSteering-v0"
+    rows, _ = run_episodes(load_policy("thrust_steering_ppo"), env_id, HELD_OUT, settle_tol_deg=0.1)
+    baseline, _ = run_episodes(load_policy("baseline:mrp_pd_ff"), env_id, HELD_OUT, settle_tol_deg=0.1)
+    assert all(np.isfinite(r["manoeuvre_settling_time_s"]) for r in rows)
+    assert sum(r["propellant_used_kg"] for r in rows) <= 1.2 * sum(r["propellant_used_kg"] for r in baseline)
+
+
+def test_burn_v1_held_out_burns_keep_the_delta_v_direction_within_0_3_deg_within_the_propellant_budget() -> None:
+    rows, _ = run_episodes(load_policy("burn_v1_ppo"), "SloshGym/Burn-v1", HELD_OUT)
+    baseline, _ = run_episodes(load_policy("baseline:mrp_pd_ff_zv@burn_slosh"), "SloshGym/Burn-v1", HELD_OUT)
+    assert max(r["delta_v_direction_error_deg"] for r in rows) < 0.3
+    assert sum(r["propellant_used_kg"] for r in rows) <= 1.2 * sum(r["propellant_used_kg"] for r in baseline)
