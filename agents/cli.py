@@ -120,7 +120,8 @@ def _env_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--env", dest="env_id", help="env id (default: the PPO model's training env, else "
                                                 "SloshGym/Pointing-v0)")
     p.add_argument("--env-kwargs", type=_json, help="gym.make kwargs as JSON, e.g. '{\"task\": \"pointing_easy\"}' "
-                                                    "or '{\"action_mode\": \"thrusters\"}' (default: the model's)")
+                                                    "or '{\"action_mode\": \"thrusters\"}' (default: the PPO model's "
+                                                    "training kwargs when it runs on its training env, else none)")
     p.add_argument("--seed", type=int, default=10_000, help="first seed (episode k uses seed + k; default 10000)")
     p.add_argument("--tol-deg", type=float, default=1.0, help="success: final attitude error <= this [deg] (1.0)")
     p.add_argument("--tol-rate", type=float, default=0.05, help="success: final rate <= this [deg/s] (0.05)")
@@ -186,15 +187,12 @@ def main_rollout(argv: list[str] | None = None) -> int:
 
     import numpy as np
 
-    from agents.evaluate import model_env
+    from agents.evaluate import resolve_env
     from agents.plots import plot_episode
     from agents.policies import load_policy
     from agents.rollout import run_episodes
 
-    env_id, env_kwargs = args.env_id, args.env_kwargs
-    if env_id is None:
-        env_id, found = model_env(args.policy) or ("SloshGym/Pointing-v0", {})
-        env_kwargs = found if env_kwargs is None else env_kwargs
+    env_id, env_kwargs = resolve_env([args.policy], args.env_id, args.env_kwargs)
     policy = load_policy(args.policy)
     seeds = list(range(args.seed, args.seed + args.episodes))
     metrics, trajs = run_episodes(policy, env_id, seeds, env_kwargs or {}, record=True,

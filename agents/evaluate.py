@@ -103,6 +103,19 @@ def _plot_comparison(results: dict[str, tuple[list[dict[str, Any]], list[Any]]],
                            settle_tol_deg=success["error_deg"], title=f"{' vs '.join(results)} on {env_id}")
 
 
+def resolve_env(specs: list[str], env_id: str | None = None,
+                env_kwargs: dict[str, Any] | None = None) -> tuple[str, dict[str, Any]]:
+    """The env to run ``specs`` on: ``env_id`` or the first PPO model's training env (else
+    Pointing-v0), and ``env_kwargs`` or that model's training kwargs when the model was trained on
+    that env id (e.g. ``observe_slosh`` for an asymmetric critic's privileged entry)."""
+    found = next((e for e in (model_env(s) for s in specs) if e), None)
+    if env_id is None:
+        env_id = found[0] if found else "SloshGym/Pointing-v0"
+    if env_kwargs is None:
+        env_kwargs = found[1] if found and found[0] == env_id else {}
+    return env_id, env_kwargs
+
+
 def evaluate(policies: list[str | Policy], episodes: int = 100, seed: int = 10_000, env_id: str | None = None,
              env_kwargs: dict[str, Any] | None = None, output_dir: str | Path | None = "eval",
              plot_episodes: int | list[int] = 2, plots: bool = True, success: dict[str, float] | None = None,
@@ -114,11 +127,7 @@ def evaluate(policies: list[str | Policy], episodes: int = 100, seed: int = 10_0
         raise ValueError("policies: name at least one policy")
     success = {**DEFAULT_SUCCESS, **(success or {})}
     specs = [p if isinstance(p, str) else None for p in policies]
-    if env_id is None:
-        found = next((e for e in (model_env(s) for s in specs if s) if e), None)
-        env_id, from_model = found if found else ("SloshGym/Pointing-v0", {})
-        env_kwargs = from_model if env_kwargs is None else env_kwargs
-    env_kwargs = env_kwargs or {}
+    env_id, env_kwargs = resolve_env([s for s in specs if s], env_id, env_kwargs)
     seeds = list(range(seed, seed + episodes))
     out = Path(output_dir) if output_dir is not None else None
     if out:

@@ -94,6 +94,12 @@ def test_evaluate_command_runs_an_asymmetric_model(run: Path, tmp_path: Path) ->
     assert json.loads((tmp_path / "summary.json").read_text())["policies"]["final"]["episodes"] == 2
 
 
+def test_naming_the_training_env_keeps_its_training_kwargs(run: Path, tmp_path: Path) -> None:
+    args = [str(run / "final"), "--env", ENV_ID, "--episodes", "1", "--output", str(tmp_path), "--no-plots"]
+    assert main_evaluate(args) == 0
+    assert json.loads((tmp_path / "summary.json").read_text())["env_kwargs"] == ENV_KWARGS
+
+
 def test_an_env_without_the_privileged_entry_is_refused_naming_the_training_kwargs(run: Path) -> None:
     env = make_batch(ENV_ID, 1, {"max_episode_steps": 30})
     with pytest.raises(ValueError, match=r"observation space Box\(\d+,\) x observation_history 2 \(trained on "
