@@ -3,7 +3,9 @@
 For a task and a vehicle (the sloshing spacecraft, or with ``--rigid`` its rigid equivalent)
 this runs every candidate of the task's grid on the tuning seeds (0 .. N-1, never used for the
 reported evaluations, which start at seed 10000) and prints one row per candidate, sorted by
-the task's headline metric, then the best candidate's gains as YAML. The PD gains are set by a
+the task's headline metric (after the number of failed episodes: ended by a rate limit or an
+empty tank, and, where the task says ``require_success``, not ending within 1 deg and
+0.05 deg/s of rest), then the best candidate's gains as YAML. The PD gains are set by a
 loop bandwidth w_c [rad/s] and damping ratio z on the vehicle's largest nominal moment of
 inertia I about the CoM (small-angle MRP sigma ~ angle / 4): K = 4 I w_c^2, P = 2 z I w_c.
 
@@ -45,6 +47,9 @@ TASKS: dict[str, dict[str, Any]] = {
                       "mrp_pd_ff_zvd": {"shaper_frequency_scale": (1.0,)}},
         "bandwidth": (0.5, 0.7, 0.85, 1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0), "damping": (0.8, 1.0),
         "fixed": {"thruster_max_torque": 140.0, "thrusters": True, "gyroscopic": True},
+        # the burn must end on the programme's last direction, at rest: a candidate that wins the
+        # RMS by swinging the slosh mass and ends the burn still turning is no flight controller
+        "require_success": True,
     },
     "burn": {
         "env_id": "SloshGym/Burn-v0", "kwargs": {},
@@ -97,7 +102,8 @@ def main() -> None:
     for name, gains in candidates(task, inertia, args.rigid):
         pd = {k: v for k, v in gains.items() if k not in ("bandwidth", "damping")}
         episodes, _ = run_episodes(make_baseline(name, pd), env_id, seeds, kwargs, settle_tol_deg=args.tol_deg)
-        failed = sum(bool(m["termination"]) and m["termination"] != "burn_complete" for m in episodes)
+        failed = sum((bool(m["termination"]) and m["termination"] != "burn_complete")
+                     or (task.get("require_success", False) and not m["success"]) for m in episodes)
         means = [float(np.mean(metric_values(episodes, m, horizons))) for m in metrics]
         rows.append((failed, means[0], name, gains, means))
     rows.sort(key=lambda r: (r[0], r[1]))

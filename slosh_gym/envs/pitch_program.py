@@ -51,13 +51,14 @@ class PitchProgramEnv(SloshEnv):
     Measured with the strongest classical baselines (`python benchmarks/slosh_vs_rigid.py --env
     SloshGym/PitchProgram-v0`, 100 held-out seeds, paired 95 % CI): the best baseline for the
     sloshing vehicle (`mrp_pd_ff@pitch_slosh`: MRP-PD + engine, rate and angular-acceleration
-    feed-forward, w_c = 4 rad/s; input shaping lags the ramps) against the best for its rigid
-    equivalent (`mrp_pd_ff@pitch_rigid`): programme RMS error x1.03 [1.00, 1.06] (0.0697 /
-    0.0678 deg), peak x1.00 [0.97, 1.03], final error x33.0 [25.6, 41.3]; the same baseline
-    on both: x1.03 [1.00, 1.06], x1.00 [0.97, 1.03], x33.3 [25.8, 41.8]. While the programme
-    runs, the error of both vehicles is the lag after each change of the commanded rate, which
-    the RCS torque bounds; the stiff loop keeps the slosh mass's push small, and what the slosh
-    costs shows after the programme, at the end of the hold.
+    feed-forward, w_c = 0.85 rad/s; input shaping lags the ramps) against the best for its rigid
+    equivalent (`mrp_pd_ff@pitch_rigid`, w_c = 1.0 rad/s), both from a gain search that keeps only
+    loops ending every burn settled: programme RMS error x1.21 [1.21, 1.22] (0.1345 / 0.1110
+    deg), peak x1.11 [1.11, 1.12], final error x2.94 [2.62, 3.29]; the same baseline on both:
+    x0.95 [0.95, 0.95], x0.96 [0.96, 0.97], x2.00 [1.77, 2.25]. While the programme runs, the
+    error of both vehicles is mostly the lag after each change of the commanded rate, which the
+    RCS torque bounds; slosh costs bandwidth (a stiffer loop swings the slosh mass and does not
+    settle), and what it leaves shows at the end of the hold.
 
     ## Dynamics
 
