@@ -57,8 +57,10 @@ def train_parser() -> argparse.ArgumentParser:
                "  slosh-gym train pointing_ppo --resume runs/pointing_ppo/checkpoints/"
                "ppo_2000000_steps.zip\n  tensorboard --logdir runs/pointing_ppo/tb",
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("config", help="run config: a YAML path or the name of a shipped one (pointing_ppo, burn_ppo, "
-                                  "test_tiny; fields documented in pointing_ppo.yaml)")
+    from slosh_gym.resources import shipped_configs
+
+    p.add_argument("config", help="run config: a YAML path or the name of a shipped one ("
+                                  f"{', '.join(shipped_configs('training'))}; fields documented in pointing_ppo.yaml)")
     p.add_argument("--timesteps", type=int, help="override total_timesteps")
     p.add_argument("--output", help="override output_dir")
     p.add_argument("--seed", type=int, help="override seed")
@@ -98,8 +100,10 @@ def sweep_parser() -> argparse.ArgumentParser:
                "  slosh-gym sweep test_tiny_lr --output /tmp/sweep --resume\n"
                "  slosh-gym sweep my_sweep.yaml --address auto",
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("sweep", help="sweep YAML or the name of a shipped one (slosh_gym/configs/sweeps/"
-                                 "test_tiny_lr.yaml documents every field)")
+    from slosh_gym.resources import shipped_configs
+
+    p.add_argument("sweep", help="sweep YAML or the name of a shipped one ("
+                                 f"{', '.join(shipped_configs('sweeps'))}; test_tiny_lr.yaml documents every field)")
     p.add_argument("--output", help="override output_dir")
     p.add_argument("--resume", action="store_true", help="continue the sweep in the output folder; finished "
                                                           "trials are kept, not re-run")

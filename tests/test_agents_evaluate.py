@@ -53,6 +53,15 @@ def test_help(parser, capsys):
     assert "example" in capsys.readouterr().out
 
 
+def test_train_help_names_every_shipped_run_config(capsys):
+    from slosh_gym.resources import shipped_configs
+
+    with pytest.raises(SystemExit):
+        train_parser().parse_args(["--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert all(name in text for name in shipped_configs("training"))
+
+
 def test_learning_curves_plot_every_run_from_its_evaluations_csv(tmp_path):
     from agents.plots import plot_learning_curves
 
