@@ -1,6 +1,6 @@
 # PPO for SloshGym/Pointing-v0 on its default task (90 deg slews, slosh and randomisation on),
-# ~5 min on 2 CPU cores; the shipped slosh_gym/models/pointing_ppo is this run's best model (2.0M decisions).
-#   slosh-gym train pointing_ppo
+# ~5 min on 2 CPU cores; the shipped slosh_gym/models/pointing_ppo is seed 5's final model (2.0M decisions),
+# the median of seeds 1..5.   slosh-gym train pointing_ppo
 name: pointing_ppo
 env_id: SloshGym/Pointing-v0
 env_kwargs: {}                 # gym.make_vec kwargs: task, spacecraft, task overrides

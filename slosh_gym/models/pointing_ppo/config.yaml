@@ -2,11 +2,13 @@ engine: sb3
 env_id: SloshGym/Pointing-v0
 env_kwargs: {}
 num_envs: 64
-seed: 0
+seed: 5
 total_timesteps: 2000000
-output_dir: /work/runs/v0/pointing_ppo
+output_dir: /work/runs/p0_ppo_s5
 torch_threads: 1
 action_repeat: 5
+observation_history: 1
+asymmetric_critic: false
 normalize:
   obs: true
   reward: true
