@@ -2,11 +2,13 @@ engine: sb3
 env_id: SloshGym/Burn-v0
 env_kwargs: {}
 num_envs: 64
-seed: 0
+seed: 5
 total_timesteps: 1500000
-output_dir: /work/runs/v0/burn_ppo
+output_dir: /work/runs/b0_ppo_s5
 torch_threads: 1
 action_repeat: 2
+observation_history: 1
+asymmetric_critic: false
 normalize:
   obs: true
   reward: true
