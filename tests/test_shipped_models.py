@@ -1,5 +1,5 @@
-"""The shipped PPO models of 5 training seeds: each is its shipped run config at one of its seeds,
-trained from a clean tree, loads by name and does its task on held-out episodes."""
+"""The shipped PPO models, each the median of 5 training seeds: each is its shipped run config at one
+of its seeds, trained from a clean tree, loads by name and does its task on held-out episodes."""
 
 import json
 
@@ -13,15 +13,30 @@ from agents.run_config import load_run_config
 from slosh_gym.resources import model_path
 
 HELD_OUT = list(range(50_000, 50_008))
+TRAINING_SEEDS = range(1, 6)
 
 
-@pytest.mark.parametrize("name", ["pointing_v1_ppo", "thrust_steering_ppo", "burn_v1_ppo"])
+@pytest.mark.parametrize("name", ["pointing_ppo", "burn_ppo", "pointing_v1_ppo", "thrust_steering_ppo", "burn_v1_ppo"])
 def test_the_model_is_its_shipped_run_config_at_one_of_its_seeds_from_a_clean_tree(name: str) -> None:
     used = yaml.safe_load((model_path(name) / "config.yaml").read_text())
     info = json.loads((model_path(name) / "run_info.json").read_text())
+    assert used["seed"] in TRAINING_SEEDS
     assert load_run_config(used) == load_run_config(name, seed=used["seed"], output_dir=used["output_dir"])
     assert info["git"]["dirty"] is False and info["interrupted"] is False
     assert info["timesteps"] >= used["total_timesteps"]
+
+
+def test_pointing_v0_held_out_episodes_succeed_within_a_tenth_of_a_degree() -> None:
+    rows, _ = run_episodes(load_policy("pointing_ppo"), "SloshGym/Pointing-v0", HELD_OUT)
+    assert all(r["success"] for r in rows)
+    assert max(r["final_error_deg"] for r in rows) < 0.1
+
+
+def test_burn_v0_held_out_burns_keep_the_delta_v_direction_within_0_3_deg_within_the_propellant_budget() -> None:
+    rows, _ = run_episodes(load_policy("burn_ppo"), "SloshGym/Burn-v0", HELD_OUT)
+    baseline, _ = run_episodes(load_policy("baseline:mrp_pd_ff_zv@burn_slosh"), "SloshGym/Burn-v0", HELD_OUT)
+    assert max(r["delta_v_direction_error_deg"] for r in rows) < 0.3
+    assert sum(r["propellant_used_kg"] for r in rows) <= 1.2 * sum(r["propellant_used_kg"] for r in baseline)
 
 
 def test_pointing_v1_held_out_episodes_settle_within_a_hundredth_of_a_degree() -> None:
