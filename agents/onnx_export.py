@@ -119,14 +119,14 @@ def export_onnx(model_spec: str | Path, output: str | Path | None = None) -> Pat
     (default ``./<model name>.onnx``)."""
     import onnx
 
-    from agents.evaluate import model_env
+    from agents.evaluate import resolve_env
     from slosh_gym import __version__
 
     policy = PPOPolicy.load(model_spec)
     space = policy.model.action_space
     if not (np.all(space.low == space.low.min()) and np.all(space.high == space.high.max())):
         raise ValueError("model: the action bounds must be the same for every action component")
-    env_id, env_kwargs = model_env(str(model_spec)) or ("SloshGym/Pointing-v0", {})
+    env_id, env_kwargs = resolve_env([str(model_spec)])
     metadata = {"env_id": env_id, "env_kwargs": json.dumps(env_kwargs), "action_repeat": str(policy.action_repeat),
                 "observation_history": str(policy.observation_history), "source": str(model_spec),
                 "slosh_gym_version": __version__}
@@ -188,13 +188,13 @@ def export_parser() -> argparse.ArgumentParser:
 
 def main_export(argv: list[str] | None = None) -> int:
     args = export_parser().parse_args(argv)
-    from agents.evaluate import model_env
+    from agents.evaluate import resolve_env
 
     path = export_onnx(args.model, args.output)
     print(f"wrote {path} ({path.stat().st_size / 1024:.1f} kB)")
     if not args.no_check:
         policy = PPOPolicy.load(args.model)
-        env_id, env_kwargs = model_env(args.model) or ("SloshGym/Pointing-v0", {})
+        env_id, env_kwargs = resolve_env([args.model])
         obs = recorded_observations(policy, env_id, env_kwargs)
         print(f"max |onnx - sb3| over {len(obs)} recorded model inputs of {env_id}: "
               f"{max_difference(path, policy, obs):.2e}")

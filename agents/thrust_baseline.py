@@ -167,8 +167,10 @@ class ShapedThrustBaseline(MRPFeedback):
             past = k - delay
             before = (past < 0)[:, None]
             ref[i] = amp @ np.where(before, self.burn_axis, self._hist[i, np.maximum(past, 0)])
-            rate[i] = amp @ np.where(before, 0.0, self._rate_hist[i, np.maximum(past, 0)])
-            change[i] = rate[i] - amp @ np.where((past < 1)[:, None], 0.0, self._rate_hist[i, np.maximum(past - 1, 0)])
+            if self.rate_feedforward:
+                rate[i] = amp @ np.where(before, 0.0, self._rate_hist[i, np.maximum(past, 0)])
+                change[i] = rate[i] - amp @ np.where((past < 1)[:, None], 0.0,
+                                                     self._rate_hist[i, np.maximum(past - 1, 0)])
         # [B E] = [E B]^T
         self._rate_ref_b = np.einsum("nji,nj->ni", R, rate)
         self._accel_ref_b = np.einsum("nji,nj->ni", R, change) / self.dt

@@ -37,7 +37,7 @@ import yaml
 from agents.comparison import Horizons, headline_metrics, metric_values, paired_table
 from agents.plots import plot_learning_curves
 from agents.policies import load_policy
-from agents.rollout import DEFAULT_SUCCESS, make_batch, run_episodes
+from agents.rollout import DEFAULT_SUCCESS, run_episodes
 from agents.sweep_table import mean_ci95
 
 # per-run columns besides the headline metrics: (key, header, format)
@@ -113,9 +113,7 @@ def main() -> None:
         raise ValueError(f"--seed: the held-out seeds overlap the runs' evaluation seeds {min(used)}..{max(used)}")
     if not args.tol_deg > 0.0:
         raise ValueError(f"--tol-deg: must be > 0 (got {args.tol_deg})")
-    probe = make_batch(env_id, 1, args.env_kwargs)
-    horizons = Horizons.of(probe.task)
-    probe.close()
+    horizons = Horizons.for_env(env_id, args.env_kwargs)
     cols, metrics = columns(env_id), headline_metrics(env_id)
     success = {**DEFAULT_SUCCESS, "error_deg": args.tol_deg}
 
