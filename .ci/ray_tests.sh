@@ -17,6 +17,12 @@ if [ ! -f "$STAMP" ]; then
     rm -f "$VENV"/.installed-*
     touch "$STAMP"
 fi
-# The cluster runs in a network namespace of its own with only the loopback interface, so every
-# Ray process binds to and talks over 127.0.0.1 (outside it Ray advertises the machine's address).
-unshare --net sh -c 'ip link set lo up && exec "$0" -m pytest -q tests/test_ray_cluster.py tests/test_sweep_config.py tests/test_envs_vector.py' "$VENV/bin/python"
+# The tests run in network, PID and mount namespaces of their own: only the loopback interface
+# (every Ray process binds to and talks over 127.0.0.1), only their own processes (nothing they
+# start or stop can touch a Ray process outside), and a private /tmp (Ray's temp dir and address
+# file, pytest's folders). The cluster fixture brings its own token (Ray 2.61 turns token
+# authentication on by default), so nothing is needed from HOME: a machine that never ran Ray works.
+unshare --net --pid --fork --mount --mount-proc sh -c '
+    ip link set lo up && mount -t tmpfs -o size=8g tmpfs /tmp &&
+    exec "$0" -m pytest -q -p no:cacheprovider tests/test_ray_cluster.py tests/test_sweep_config.py tests/test_envs_vector.py' \
+    "$VENV/bin/python"

@@ -1,7 +1,10 @@
 """Joining Ray: an embedded local instance by default, or an existing cluster by address.
 
 ``connect(None)`` starts a local Ray instance in this process (its CPUs: all of this machine's);
-``connect("auto")`` joins the cluster started on this machine by ``ray start --head``;
+``connect("auto")`` joins the cluster named by ``RAY_ADDRESS``, else the one started on this
+machine by ``ray start --head`` (its address file in Ray's temp dir: ``$RAY_TMPDIR/ray``, else
+``$TMPDIR/ray``, else ``/tmp/ray``, as Ray itself looks; a head started with ``--temp-dir`` is
+joined by its ``HOST:PORT``);
 ``connect("HOST:PORT")`` joins the cluster whose head node's GCS listens there. An address that
 answers nothing raises ``ValueError`` naming it before Ray is touched (Ray itself would retry
 for a minute). Needs the ``ray`` extra (``pip install "slosh-gym[ray]"``).
@@ -13,8 +16,12 @@ import os
 import socket
 from typing import Any
 
-# a cluster started with `ray start --head` leaves its GCS address here (Ray's own convention)
-RAY_CURRENT_CLUSTER = "/tmp/ray/ray_current_cluster"
+
+
+def address_file() -> str:
+    """Where ``ray start --head`` leaves its GCS address (Ray's own convention)."""
+    tmp = os.environ.get("RAY_TMPDIR") or os.environ.get("TMPDIR") or "/tmp"
+    return os.path.join(tmp, "ray", "ray_current_cluster")
 
 
 def import_ray() -> Any:
@@ -38,8 +45,12 @@ def resolve_address(address: str | None) -> str | None:
     if address == "auto":
         target = os.environ.get("RAY_ADDRESS") or _current_cluster()
         if not target:
-            raise ValueError(f"--address auto: no Ray cluster started on this machine (no {RAY_CURRENT_CLUSTER}; "
-                             "start one with 'ray start --head')")
+            raise ValueError(f"--address auto: no Ray cluster started on this machine (no {address_file()}; "
+                             "start one with 'ray start --head', or give its HOST:PORT)")
+        if "://" in target:
+            raise ValueError(f"--address auto: RAY_ADDRESS={target!r} is a URL (a dashboard or Ray Client "
+                             "address); give the head node's GCS address instead, HOST:PORT (port 6379 unless "
+                             "'ray start --head --port' said otherwise)")
     host, sep, port = target.rpartition(":")
     if not sep or not host or not port.isdigit():
         raise ValueError(f"--address: must be auto or HOST:PORT (got {address!r})")
@@ -53,7 +64,7 @@ def resolve_address(address: str | None) -> str | None:
 
 def _current_cluster() -> str | None:
     try:
-        with open(RAY_CURRENT_CLUSTER) as f:
+        with open(address_file()) as f:
             return f.read().strip() or None
     except OSError:
         return None

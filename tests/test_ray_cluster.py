@@ -1,19 +1,34 @@
 """RLlib training and Ray Tune sweeps against a real Ray cluster on this machine.
 
-The module starts a head node (``ray start --head`` on 127.0.0.1, fixed port, dashboard off,
-2 CPUs), runs a 2-iteration RLlib training and a 2-trial sweep against it through the command
-line with ``--address``, kills one trial's worker process mid-run, and stops the cluster
-(``ray stop --force``) whatever happens. Needs the ``ray`` extra (``.ci/ray_tests.sh`` makes
-that environment and runs this file); skipped without it.
+The module starts a head node of its own (``ray start --head --block`` on 127.0.0.1, a free
+port, dashboard off, 2 CPUs), runs a 2-iteration RLlib training and a 2-trial sweep against it
+through the command line with ``--address``, kills one trial's worker process mid-run, and stops
+the cluster whatever happens. The cluster is private to the module and needs nothing from HOME:
+
+- token authentication stays on (Ray's default since 2.61): the module writes a fresh token into
+  a private folder and points every Ray process and client at it (``RAY_AUTH_MODE=token``,
+  ``RAY_AUTH_TOKEN_PATH``), so a machine that has never run Ray (no ``~/.ray/auth_token``) works;
+- Ray's temp dir is that folder too (``RAY_TMPDIR``), so ``--address auto`` finds this head's
+  address file and no other cluster's;
+- stopping kills only the processes of this head (its process tree, and any process whose
+  command line names the private folder), never ``ray stop --force``, which stops every Ray
+  process on the machine.
+
+``.ci/ray_tests.sh`` also runs the module in network, PID and mount namespaces of its own. Needs
+the ``ray`` extra (that script makes the environment); skipped without it.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import secrets
+import shutil
 import signal
+import socket
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -26,8 +41,6 @@ pytest.importorskip("ray", reason="needs the 'ray' extra (run .ci/ray_tests.sh)"
 from agents.evaluate import evaluate  # noqa: E402
 from slosh_gym.resources import read_config  # noqa: E402
 
-PORT = 6391
-ADDRESS = f"127.0.0.1:{PORT}"
 BIN = Path(sys.executable).parent
 EPISODE_STEPS = 32
 
@@ -36,16 +49,76 @@ def run(*args: str, timeout: float = 300) -> subprocess.CompletedProcess:
     return subprocess.run([str(BIN / args[0]), *args[1:]], capture_output=True, text=True, timeout=timeout)
 
 
+def free_port() -> int:
+    """A TCP port on 127.0.0.1 that nothing listens on now."""
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+def wait_for_port(port: int, head: subprocess.Popen, timeout: float) -> None:
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        assert head.poll() is None, f"ray start exited with {head.returncode}"
+        try:
+            with socket.create_connection(("127.0.0.1", port), timeout=1.0):
+                return
+        except OSError:
+            time.sleep(0.2)
+    raise AssertionError(f"the head node's GCS never answered on port {port}")
+
+
+def stop_cluster(head: subprocess.Popen, root: Path) -> None:
+    """Kill the head's process tree and every process whose command line names ``root``."""
+    import psutil
+
+    try:
+        procs = [psutil.Process(head.pid), *psutil.Process(head.pid).children(recursive=True)]
+    except psutil.NoSuchProcess:
+        procs = []
+    for p in psutil.process_iter(["cmdline"]):
+        if p.pid != os.getpid() and str(root) in " ".join(p.info["cmdline"] or ()):
+            procs.append(p)
+    for p in procs:
+        try:
+            p.terminate()
+        except psutil.NoSuchProcess:
+            pass
+    _, alive = psutil.wait_procs(procs, timeout=15)
+    for p in alive:
+        try:
+            p.kill()
+        except psutil.NoSuchProcess:
+            pass
+    psutil.wait_procs(alive, timeout=15)
+
+
 @pytest.fixture(scope="module")
 def cluster() -> Iterator[str]:
-    """A Ray head node on 127.0.0.1:PORT for this module; stopped (with every Ray process) at the end."""
-    try:
-        started = run("ray", "start", "--head", f"--port={PORT}", "--node-ip-address=127.0.0.1",
-                      "--include-dashboard=false", "--num-cpus=2", "--disable-usage-stats", timeout=120)
-        assert started.returncode == 0, started.stderr
-        yield ADDRESS
-    finally:
-        run("ray", "stop", "--force", timeout=120)
+    """A private Ray head node on 127.0.0.1 for this module (see the module docstring)."""
+    root = Path(tempfile.mkdtemp(prefix="sg-ray-", dir="/tmp"))  # short: Ray's socket paths live here
+    token = root / "auth_token"
+    token.write_text(secrets.token_hex(32))
+    token.chmod(0o600)
+    port = free_port()
+    with pytest.MonkeyPatch.context() as mp:  # seen by this process and every command it starts
+        mp.setenv("RAY_AUTH_MODE", "token")
+        mp.setenv("RAY_AUTH_TOKEN_PATH", str(token))
+        mp.setenv("RAY_TMPDIR", str(root))
+        mp.delenv("RAY_ADDRESS", raising=False)
+        head = subprocess.Popen([str(BIN / "ray"), "start", "--head", "--block", f"--port={port}",
+                                 "--node-ip-address=127.0.0.1", "--include-dashboard=false", "--num-cpus=2",
+                                 "--disable-usage-stats"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                start_new_session=True)
+        try:
+            wait_for_port(port, head, timeout=120)
+            deadline = time.time() + 60  # `--address auto` reads the address file ray start writes
+            while not (root / "ray" / "ray_current_cluster").exists() and time.time() < deadline:
+                time.sleep(0.2)
+            yield f"127.0.0.1:{port}"
+        finally:
+            stop_cluster(head, root)
+            shutil.rmtree(root, ignore_errors=True)
 
 
 def write_yaml(path: Path, data: dict) -> Path:
@@ -72,7 +145,7 @@ def test_rllib_training_joins_the_cluster_and_logs_true_episode_lengths(cluster:
     out = tmp_path / "run"
     info = json.loads((out / "run_info.json").read_text())
     assert info["ray"]["requested"] == cluster and info["versions"]["ray"]
-    assert info["ray"]["address"].endswith(f":{PORT}")  # the head's GCS, not a local instance of its own
+    assert info["ray"]["address"] == cluster  # the head's GCS, not a local instance of its own
     assert info["timesteps"] == 512
     assert info["git"]["revision"] and not info["interrupted"]
     assert sorted(p.name for p in (out / "checkpoints").iterdir()) == ["rllib_256_steps", "rllib_512_steps"]
@@ -143,7 +216,7 @@ def test_sweep_trains_rllib_trials_on_the_cluster(cluster: str, tmp_path: Path) 
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
     trial = out / "trials" / "c000_seed0"
     info = json.loads((trial / "run_info.json").read_text())
-    assert info["ray"]["address"].endswith(f":{PORT}") and info["timesteps"] == 512  # RLlib in the trial: the cluster
+    assert info["ray"]["address"] == cluster and info["timesteps"] == 512  # RLlib in the trial: the cluster
     assert (trial / "best" / "rl_module").is_dir()
     assert json.loads((trial / "result.json").read_text())["metrics"]["episodes"] == 2
 
