@@ -20,7 +20,9 @@ What the baseline reads:
   ``env.unwrapped.spacecraft`` of a single env) to build the RCS torque matrix about it.
   The randomised inertia, torque and thrust scales are not read.
 
-Allocation: non-negative throttles for the torque command (``slosh_gym.allocation``).
+Allocation: throttles in [0, 1] that meet the torque command exactly inside the thrusters'
+envelope (scaled down with its direction kept outside it) at least propellant
+(``slosh_gym.allocation``).
 The action for thruster k is the one the task maps to u_k (``env.model.thruster_actions``:
 u_k for ``thruster_action: positive``, 2 u_k - 1 for ``affine``).
 
@@ -43,7 +45,7 @@ from typing import Any
 import numpy as np
 
 from agents.policies import Policy
-from slosh_gym.allocation import allocate, rcs_torque_matrix
+from slosh_gym.allocation import allocate, propellant_rates, rcs_torque_matrix
 from slosh_gym.resources import read_config
 
 DEFAULT_GAINS = {"K": 120.0, "P": 350.0, "max_torque": None, "gyroscopic": True, "thrusters": False,
@@ -100,6 +102,7 @@ class MRPFeedback(Policy):
         self.n_torque = 0 if self.mode in ("thrusters", "wheels") else 3
         sc = model.spacecraft_config
         self.agent_thrusters = [sc.thrusters[k] for k in model.agent_thr]
+        self.propellant_rates = propellant_rates(self.agent_thrusters)
         self.burn_axis = None
         if task.burn is not None:
             eng = next(t for t in sc.thrusters if t.name == task.burn.engine)
@@ -182,7 +185,7 @@ class MRPFeedback(Policy):
             L = self.torque(o, limit)
             for i in range(n):
                 B = rcs_torque_matrix(self.agent_thrusters, self._com(None if single else i))
-                action[i, self.n_torque:] = model.thruster_actions(allocate(B, L[i]))
+                action[i, self.n_torque:] = model.thruster_actions(allocate(B, L[i], self.propellant_rates))
         else:
             limit = g["max_torque"] or self.nominal_max_torque
             L = self.torque(o, limit)

@@ -223,6 +223,39 @@ def main_simulate(argv: list[str] | None = None) -> int:
     return simulate.run(p.parse_args(argv))
 
 
+def main_envelope(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(
+        prog="slosh-gym envelope",
+        description="The RCS torque envelope of a spacecraft: the largest torque about each body axis, in each "
+                    "sense, that its thrusters give about the centre of mass at the nominal fill (throttles in "
+                    "[0, 1], no torque about the other axes), as the baselines' allocator reaches it "
+                    "(slosh_gym.allocation); with --pure also with no net force (couples only).",
+        epilog="examples:\n  slosh-gym envelope kick_stage\n  slosh-gym envelope geo_sat_2000kg --thrusters 'rcs_*'",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("spacecraft", help="a preset name or a YAML path")
+    p.add_argument("--thrusters", default="rcs_*", help="which thrusters, by name pattern (default 'rcs_*')")
+    args = p.parse_args(argv)
+    import fnmatch
+
+    import numpy as np
+
+    from slosh_gym.allocation import torque_envelope
+    from slosh_gym.config import load_spacecraft_config
+    from slosh_gym.spacecraft import Spacecraft
+
+    cfg = load_spacecraft_config(args.spacecraft)
+    chosen = [t for t in cfg.thrusters if fnmatch.fnmatchcase(t.name, args.thrusters)]
+    if not chosen:
+        raise ValueError(f"--thrusters: {args.thrusters!r} matches none of {[t.name for t in cfg.thrusters]}")
+    r_C = Spacecraft(cfg).mass_properties()["r_CB_B"]
+    print(f"{cfg.name}: {len(chosen)} thrusters, torque about the CoM {np.round(r_C, 4).tolist()} m [N m]")
+    print(f"{'axis':<6s}{'+':>10s}{'-':>10s}{'+ pure':>10s}{'- pure':>10s}")
+    both = torque_envelope(chosen, r_C), torque_envelope(chosen, r_C, pure=True)
+    for i, axis in enumerate(("b1", "b2", "b3")):
+        print(f"{axis:<6s}" + "".join(f"{e[i, k]:10.2f}" for e in both for k in (0, 1)))
+    return 0
+
+
 def main_validate(argv: list[str] | None = None) -> int:
     from slosh_gym.validation.cli import main as validate
 
@@ -245,6 +278,7 @@ def main_export_onnx(argv: list[str] | None = None) -> int:
 COMMANDS = {
     "demo": (main_demo, "the main job: shipped PPO policy vs the MRP baseline, metrics and plots"),
     "simulate": (main_simulate, "integrate a spacecraft config; energy/momentum drift, mass properties, plots"),
+    "envelope": (main_envelope, "the RCS torque envelope of a spacecraft per axis, as the allocator reaches it"),
     "validate": (main_validate, "cross-check the physics against Basilisk (needs the 'validate' extra)"),
     "train": (main_train, "train a PPO controller from a YAML run config"),
     "sweep": (main_sweep, "Ray Tune sweep over run-config fields x seeds: mean and 95 % CI per configuration"),

@@ -1,11 +1,28 @@
-"""RCS thruster allocation: the torque of each thruster about a point, and non-negative
-throttles for a torque command.
+"""RCS thruster allocation: each thruster's torque (and force) at full throttle, and bounded
+throttles for a torque (or wrench) command that reach the thrusters' full authority.
 
-For a torque command L, throttles u in [0, 1]^n minimise |B u - L| with
-B[:, k] = (r_k - r_C) x (F_max,k d_k) (non-negative least squares, Lawson-Hanson); if a
-throttle would exceed 1 the whole command is scaled down. Throttles are never negative.
-The classical baselines (``agents.baselines``) allocate their torque commands with it, the
-environments their momentum desaturation (``slosh_gym.envs.desaturation``).
+For a command c (a torque L about the centre of mass, or a wrench [L; F]) and the matrix W of
+the thrusters' contributions at full throttle (``rcs_torque_matrix``, stacked with
+``rcs_force_matrix`` for a wrench), ``allocate`` solves two linear programmes over the
+throttles u in [0, 1]^n:
+
+1. the largest scale s in [0, 1] with W u = s c: s = 1 inside the attainable set (the
+   command is met exactly), otherwise the point where the command's ray leaves the set, so an
+   infeasible command is scaled down with its direction kept (the flight-software convention
+   for RCS torque commands);
+2. among the throttles that give W u = s c, those of least propellant, sum_k mdot_k u_k
+   (``propellant_rates``: F_max,k / (Isp_k g0); equal costs when none are given).
+
+Both are solved by a compiled bounded-variable primal simplex with Bland's rule (m <= 6
+equality rows, artificial columns fixed at zero as the starting basis, the basic values
+recomputed from the basis after every pivot so W u = s c holds to round-off); the test suite
+checks both optima against ``scipy.optimize.linprog`` (HiGHS). An unconstrained least-squares
+solve with the result scaled down, as before, reached only the single thrusters' authority
+(for ``kick_stage`` 79 N m in pitch where its couples give 144 N m).
+
+``torque_envelope`` reports the attainable torque per axis and sense. The classical baselines
+(``agents.baselines``) allocate their torque commands with ``allocate``; the environments'
+momentum desaturation (``slosh_gym.envs.desaturation``) builds its couples with ``nnls``.
 """
 
 from __future__ import annotations
@@ -13,6 +30,13 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+
+from slosh_gym.dynamics.jit import jit
+
+G0 = 9.80665  # standard gravity [m/s^2], as in the thruster's mass flow F / (Isp g0)
+MAX_ROWS = 6  # a wrench: 3 torque + 3 force components
+_TOL = 1e-11  # reduced-cost and pivot tolerance on the normalised problem
+_STATUS = {0: "optimal", 1: "iteration limit"}
 
 
 def nnls(A: np.ndarray, b: np.ndarray, max_iter: int = 100) -> np.ndarray:
@@ -48,8 +72,203 @@ def rcs_torque_matrix(thrusters: list[Any], r_C: np.ndarray) -> np.ndarray:
     return np.array(cols, dtype=float).reshape(-1, 3).T
 
 
-def allocate(B: np.ndarray, torque: np.ndarray) -> np.ndarray:
-    """Throttles in [0, 1] for a torque command (NNLS, then scaled down if one exceeds 1)."""
-    u = nnls(B, np.asarray(torque, dtype=float))
-    peak = u.max(initial=0.0)
-    return u / peak if peak > 1.0 else u
+def rcs_force_matrix(thrusters: list[Any]) -> np.ndarray:
+    """(3, n): force (B components) of each thruster at full throttle."""
+    cols = [t.max_thrust * np.asarray(t.direction, dtype=float) for t in thrusters]
+    return np.array(cols, dtype=float).reshape(-1, 3).T
+
+
+def propellant_rates(thrusters: list[Any]) -> np.ndarray:
+    """(n,): each thruster's propellant mass flow at full throttle, F_max / (Isp g0) [kg/s]."""
+    return np.array([t.max_thrust / (t.isp * G0) for t in thrusters], dtype=float)
+
+
+@jit
+def _inverse(AT: np.ndarray, basis: np.ndarray, inv: np.ndarray) -> None:
+    """inv = A_B^-1 (Gauss-Jordan with partial pivoting; A_B's columns are the rows of AT)."""
+    m = basis.size
+    M = np.empty((m, 2 * m))
+    for i in range(m):
+        for k in range(m):
+            M[i, k] = AT[basis[k], i]
+            M[i, m + k] = 1.0 if i == k else 0.0
+    for k in range(m):
+        p = k
+        for i in range(k + 1, m):
+            if abs(M[i, k]) > abs(M[p, k]):
+                p = i
+        if p != k:
+            for j in range(2 * m):
+                M[k, j], M[p, j] = M[p, j], M[k, j]
+        pivot = M[k, k]
+        for j in range(2 * m):
+            M[k, j] /= pivot
+        for i in range(m):
+            if i != k and M[i, k] != 0.0:
+                f = M[i, k]
+                for j in range(2 * m):
+                    M[i, j] -= f * M[k, j]
+    inv[:, :] = M[:, m:]
+
+
+@jit
+def _basic_values(AT: np.ndarray, b: np.ndarray, x: np.ndarray, basis: np.ndarray, is_basic: np.ndarray,
+                  inv: np.ndarray) -> None:
+    """x_B = A_B^-1 (b - A_N x_N): the basic variables from the nonbasic ones (in place)."""
+    r = b.copy()
+    for j in range(AT.shape[0]):
+        if not is_basic[j] and x[j] != 0.0:
+            r -= AT[j] * x[j]
+    xb = inv @ r
+    for i in range(basis.size):
+        x[basis[i]] = xb[i]
+
+
+@jit
+def _simplex(AT: np.ndarray, b: np.ndarray, c: np.ndarray, lo: np.ndarray, hi: np.ndarray, x: np.ndarray,
+             basis: np.ndarray, is_basic: np.ndarray, max_iter: int) -> int:
+    """min c x s.t. A x = b, lo <= x <= hi from the feasible basis (basis, x); bounded-variable
+    primal simplex, Bland's rule (first improving column enters, ties leave by smallest index).
+    ``AT``: A transposed (a column of A per row). Updates x, basis and is_basic in place; 0 when
+    optimal, 1 at the iteration limit."""
+    n, m = AT.shape
+    inv = np.empty((m, m))
+    cb = np.empty(m)
+    _inverse(AT, basis, inv)
+    _basic_values(AT, b, x, basis, is_basic, inv)
+    for _ in range(max_iter):
+        for i in range(m):
+            cb[i] = c[basis[i]]
+        y = inv.T @ cb
+        enter, direction = -1, 0.0
+        for j in range(n):
+            if is_basic[j] or hi[j] <= lo[j]:
+                continue
+            d = c[j] - np.dot(y, AT[j])
+            if x[j] <= lo[j] and d < -_TOL:
+                enter, direction = j, 1.0
+                break
+            if x[j] >= hi[j] and d > _TOL:
+                enter, direction = j, -1.0
+                break
+        if enter < 0:
+            return 0
+        alpha = inv @ AT[enter]
+        step, leave, leave_at = hi[enter] - lo[enter], -1, 0.0  # a bound flip unless a basic variable blocks
+        for i in range(m):
+            k = basis[i]
+            delta = -direction * alpha[i]  # d x_k / d t
+            if delta < -_TOL:
+                t, bound = (x[k] - lo[k]) / -delta, lo[k]
+            elif delta > _TOL:
+                t, bound = (hi[k] - x[k]) / delta, hi[k]
+            else:
+                continue
+            t = max(t, 0.0)
+            if t < step - _TOL or (t <= step + _TOL and (leave < 0 or k < basis[leave])):  # ties: Bland
+                step, leave, leave_at = t, i, bound
+        x[enter] += direction * step
+        if leave < 0:
+            x[enter] = hi[enter] if direction > 0.0 else lo[enter]
+        else:
+            k = basis[leave]
+            x[k] = leave_at
+            is_basic[k] = False
+            basis[leave] = enter
+            is_basic[enter] = True
+            _inverse(AT, basis, inv)
+        _basic_values(AT, b, x, basis, is_basic, inv)
+    return 1
+
+
+@jit
+def _allocate(W: np.ndarray, command: np.ndarray, cost: np.ndarray, max_iter: int) -> tuple[np.ndarray, float, int]:
+    """Throttles u, scale s and status of the two programmes of the module doc (normalised
+    inside: W and the command by the largest |W|, the cost by its largest entry)."""
+    m, n = W.shape
+    scale = max(np.abs(W).max(), 1e-300)
+    size = np.abs(command).max()
+    if size == 0.0:
+        return np.zeros(n), 1.0, 0
+    cscale = max(np.abs(cost).max(), 1e-300)
+    # Normalised so that the solution is of order one whatever the command's size k = size / scale
+    # (a few thrusters' worth when k ~ 1): v = u / a, t = s k / a with a = min(k, 1), and
+    # W v / scale - t command / size = 0; v <= 1 / a, t <= k / a. Artificial columns last.
+    k = size / scale
+    a = min(k, 1.0)
+    N = n + 1 + m
+    AT = np.zeros((N, m))  # A transposed: one column of A per row
+    AT[:n] = W.T / scale
+    AT[n] = -command / size
+    for i in range(m):
+        AT[n + 1 + i, i] = 1.0
+    b = np.zeros(m)
+    lo = np.zeros(N)
+    hi = np.zeros(N)
+    hi[:n] = 1.0 / a
+    hi[n] = k / a  # s <= 1; artificials fixed at zero: feasible at x = 0, never re-enter once out
+    x = np.zeros(N)
+    basis = np.arange(n + 1, N)
+    is_basic = np.zeros(N, dtype=np.bool_)
+    is_basic[n + 1:] = True
+    c = np.zeros(N)
+    c[n] = -1.0  # 1: the largest s
+    status = _simplex(AT, b, c, lo, hi, x, basis, is_basic, max_iter)
+    full = x[n] >= hi[n]  # the whole command: s = 1 exactly
+    t = min(max(x[n], 0.0), hi[n])
+    lo[n] = t  # 2: least propellant at that s
+    hi[n] = t
+    x[n] = t
+    c[n] = 0.0
+    c[:n] = cost / cscale
+    status = max(status, _simplex(AT, b, c, lo, hi, x, basis, is_basic, max_iter))
+    s = 1.0 if full else min(t * a / k, 1.0)
+    u = np.minimum(np.maximum(x[:n] * a, 0.0), 1.0)
+    return u, s, status
+
+
+def allocate_scaled(W: np.ndarray, command: np.ndarray, cost: np.ndarray | None = None) -> tuple[np.ndarray, float]:
+    """Throttles u in [0, 1]^n and the scale s in [0, 1] with W u = s command (module doc).
+
+    ``W``: (m, n) contributions at full throttle, m <= 6 (torque rows, or torque and force rows);
+    ``command``: (m,); ``cost``: (n,) non-negative cost per unit throttle (default: equal)."""
+    W = np.ascontiguousarray(W, dtype=float)
+    command = np.ascontiguousarray(command, dtype=float).reshape(-1)
+    if W.ndim != 2 or not 1 <= W.shape[0] <= MAX_ROWS or command.shape != (W.shape[0],):
+        raise ValueError(f"allocate: W must be (m, n) with 1 <= m <= {MAX_ROWS} and the command (m,) "
+                         f"(got W {W.shape}, command {command.shape})")
+    if not (np.isfinite(W).all() and np.isfinite(command).all()):
+        raise ValueError("allocate: W and the command must be finite")
+    n = W.shape[1]
+    cost = np.ones(n) if cost is None else np.ascontiguousarray(cost, dtype=float)
+    if cost.shape != (n,) or not np.isfinite(cost).all() or (cost < 0).any():
+        raise ValueError(f"allocate: cost must be {n} finite non-negative values (got {cost!r})")
+    if n == 0:
+        return np.zeros(0), float(not command.any())
+    u, s, status = _allocate(W, command, cost, 50 * (n + 2 * W.shape[0] + 1))
+    if status:
+        raise RuntimeError(f"allocate: simplex stopped at its {_STATUS[status]} (W {W.shape})")
+    return u, s
+
+
+def allocate(W: np.ndarray, command: np.ndarray, cost: np.ndarray | None = None) -> np.ndarray:
+    """Throttles in [0, 1] for a command: exactly met inside the thrusters' envelope, scaled down
+    with its direction kept outside it, least propellant among the throttles that do so."""
+    return allocate_scaled(W, command, cost)[0]
+
+
+def torque_envelope(thrusters: list[Any], r_C: np.ndarray, pure: bool = False) -> np.ndarray:
+    """(3, 2) largest torque [N m] about each body axis (rows x, y, z) in the + and - sense
+    (columns) that the thrusters give about r_C at throttles in [0, 1], with no torque about
+    the other axes; ``pure``: with no net force too (couples only)."""
+    W = rcs_torque_matrix(thrusters, np.asarray(r_C, dtype=float))
+    if pure:
+        W = np.vstack([W, rcs_force_matrix(thrusters)])
+    probe = 1e3 * max(np.abs(W).sum(axis=1).max(initial=0.0), 1.0)  # beyond any attainable torque
+    out = np.zeros((3, 2))
+    for i in range(3):
+        for k, sense in enumerate((1.0, -1.0)):
+            command = np.zeros(W.shape[0])
+            command[i] = sense * probe
+            out[i, k] = allocate_scaled(W, command)[1] * probe
+    return out
