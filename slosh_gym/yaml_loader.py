@@ -1,11 +1,14 @@
 """YAML for every config file of the project: YAML 1.2 numbers, duplicate keys rejected, errors
 that name the file.
 
-PyYAML resolves floats by the YAML 1.1 rule, which needs a dot and a signed exponent, so
-``1.5e3`` and ``1e-4`` would load as strings. ``ConfigLoader`` resolves numbers as YAML 1.2's
-core schema does: ``1e-4``, ``1.5e3``, ``.5``, ``+2``, ``1_000`` (PyYAML's digit separators are
-kept), ``.inf``/``.nan`` (which the validators then reject as non-finite). A mapping that repeats
-a key is an error instead of silently keeping the last value.
+PyYAML resolves numbers by the YAML 1.1 rules: floats need a dot and a signed exponent, so
+``1.5e3`` and ``1e-4`` would load as strings; ``010`` is octal (8), ``1:30`` sexagesimal (90) and
+``0o17`` a string. ``ConfigLoader`` resolves numbers as YAML 1.2's core schema does: floats
+``1e-4``, ``1.5e3``, ``.5``, ``.inf``/``.nan`` (which the validators then reject as non-finite);
+integers ``+2``, ``010`` (ten: a leading zero is decimal), ``0o17`` (octal), ``0x1F`` (hex);
+``1_000`` (PyYAML's digit separators are kept); ``1:30`` is a string, which the validators reject
+where a number is needed. A mapping that repeats a key is an error instead of silently keeping
+the last value.
 """
 
 from __future__ import annotations
@@ -25,9 +28,20 @@ FLOAT_12 = re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*\.[0-9_]*|\.[0-9][0-9_]*)(?:[e
                           |[-+]?\.(?:inf|Inf|INF)
                           |\.(?:nan|NaN|NAN))$""", re.X)
 
+INT_12 = re.compile(r"^(?:[-+]?[0-9][0-9_]*|0o[0-7_]+|0x[0-9a-fA-F_]+)$")
+INT_TAG = "tag:yaml.org,2002:int"
+FLOAT_TAG = "tag:yaml.org,2002:float"
+
 
 class ConfigLoader(yaml.SafeLoader):
-    """``yaml.SafeLoader`` with YAML 1.2 floats and duplicate keys rejected."""
+    """``yaml.SafeLoader`` with YAML 1.2 numbers and duplicate keys rejected."""
+
+    def construct_yaml_int(self, node: yaml.ScalarNode) -> int:
+        """A YAML 1.2 integer (``INT_12``): decimal (leading zeros too), ``0o`` octal, ``0x`` hex."""
+        text = str(self.construct_scalar(node)).replace("_", "")  # type: ignore[no-untyped-call]
+        if text.startswith(("0o", "0x")):
+            return int(text[2:], 8 if text[1] == "o" else 16)
+        return int(text, 10)
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
         seen: set[Any] = set()
@@ -42,11 +56,13 @@ class ConfigLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
-# replace the YAML 1.1 float rule (first characters as in PyYAML's registration)
+# replace the YAML 1.1 number rules (first characters as in PyYAML's registration)
 ConfigLoader.yaml_implicit_resolvers = {
-    ch: [(tag, rx) for tag, rx in resolvers if tag != "tag:yaml.org,2002:float"]
+    ch: [(tag, rx) for tag, rx in resolvers if tag not in (FLOAT_TAG, INT_TAG)]
     for ch, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()}
-ConfigLoader.add_implicit_resolver("tag:yaml.org,2002:float", FLOAT_12, list("-+0123456789."))
+ConfigLoader.add_implicit_resolver(INT_TAG, INT_12, list("-+0123456789"))
+ConfigLoader.add_implicit_resolver(FLOAT_TAG, FLOAT_12, list("-+0123456789."))
+ConfigLoader.add_constructor(INT_TAG, ConfigLoader.construct_yaml_int)
 
 
 def loads(text: str, source: str = "<string>") -> Any:

@@ -54,10 +54,24 @@ def test_yaml_accepts_yaml_1_2_exponent_numbers(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize("text,value", [("1e-4", 1e-4), ("+2.5E3", 2500.0), (".5", 0.5), ("1_000.5", 1000.5),
-                                        ("7", 7), ("-3", -3), ("1.", 1.0), ("e3", "e3"), (".", ".")])
+                                        ("7", 7), ("-3", -3), ("1.", 1.0), ("e3", "e3"), (".", "."),
+                                        # integers: a leading zero is decimal, 0o octal, 0x hex, no sexagesimal
+                                        ("010", 10), ("-007", -7), ("0o17", 15), ("0x1F", 31), ("1_000", 1000),
+                                        ("1:30", "1:30"), ("1:30.5", "1:30.5"), ("0b11", "0b11")])
 def test_yaml_scalars_resolve_as_in_yaml_1_2(text: str, value: Any) -> None:
     loaded = loads(f"x: {text}")["x"]
     assert loaded == value and type(loaded) is type(value)
+
+
+def test_yaml_1_1_integers_never_reach_a_config_as_other_numbers(tmp_path: Path) -> None:
+    from slosh_gym.envs.task import load_task_config
+
+    path = tmp_path / "task.yaml"
+    path.write_text("max_torque: 010\n")
+    assert load_task_config(str(path), "pointing").max_torque == 10.0  # YAML 1.1 read 8
+    path.write_text("max_torque: 1:30\n")
+    with pytest.raises(ValueError, match=r"task\.max_torque: must be a number \(got '1:30'\)"):  # 1.1: 90
+        load_task_config(str(path), "pointing")
 
 
 def test_yaml_non_finite_numbers_load_and_are_then_rejected(tmp_path: Path) -> None:
