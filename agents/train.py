@@ -239,17 +239,30 @@ def _new_model(cfg: dict[str, Any], venv: Any, out: Path, verbose: int) -> Any:
 
 def check_resume(resume: str | Path, cfg: dict[str, Any]) -> tuple[Path, Path | None]:
     """The checkpoint's (zip, statistics) after loading both and checking the model against the
-    run's env (spaces, env id, action mode); ``ValueError`` naming the file otherwise."""
+    run's env (spaces, env id, action mode), its statistics against ``normalize`` and its
+    network against ``ppo.net_arch``; ``ValueError`` naming the file otherwise."""
     from agents.policies import PPOPolicy, resolve_model_files
     from agents.rollout import make_batch
 
     policy = PPOPolicy.load(resume)
+    zip_path, stats_path = resolve_model_files(resume)
+    normalised = [k for k in ("obs", "reward") if cfg["normalize"][k]]
+    if normalised and stats_path is None:
+        raise ValueError(f"--resume {zip_path}: the run config normalises {' and '.join(normalised)} "
+                         f"(normalize.{normalised[0]}: true) but no VecNormalize statistics lie beside the "
+                         f"checkpoint ({zip_path.stem.replace('_steps', '')}... _vecnormalize_<steps>_steps.pkl or "
+                         "vecnormalize.pkl); resuming would start from fresh statistics")
+    net_arch = getattr(policy.model.policy, "net_arch", None)
+    wanted = list(cfg["ppo"]["net_arch"])
+    if net_arch is not None and net_arch not in (wanted, {"pi": wanted, "vf": wanted}, dict(pi=wanted, vf=wanted)):
+        raise ValueError(f"--resume {zip_path}: ppo.net_arch: the run config says {wanted}, the checkpoint's "
+                         f"network is {net_arch}; a resumed run keeps its network (train anew for another one)")
     env = make_batch(cfg["env_id"], 1, cfg["env_kwargs"])
     try:
         policy.check_env(env, cfg["env_id"])
     finally:
         env.close()
-    return resolve_model_files(resume)
+    return zip_path, stats_path
 
 
 def _output_folder(cfg: dict[str, Any]) -> Path:

@@ -89,6 +89,28 @@ def test_a_truncated_resume_checkpoint_changes_nothing(run: Path) -> None:
     assert snapshot(run) == before
 
 
+@pytest.mark.parametrize("where", ["in its run", "copied out of its run"])
+def test_a_resume_checkpoint_without_its_statistics_changes_nothing(run: Path, tmp_path: Path, where: str) -> None:
+    ckpt = sorted((run / "checkpoints").glob("ppo_*_steps.zip"))[0]
+    ckpt.with_name(ckpt.name.replace("ppo_", "ppo_vecnormalize_").replace(".zip", ".pkl")).unlink()
+    if where != "in its run":  # no run config beside it to say the observations were normalised
+        (tmp_path / "elsewhere").mkdir()
+        ckpt = Path(shutil.copy(ckpt, tmp_path / "elsewhere" / ckpt.name))
+    before = snapshot(run)
+    with pytest.raises(ValueError, match=r"(normalize\.obs: true).*(fresh statistics|unnormalised)"):
+        train(TINY, output_dir=run, resume=ckpt, progress_bar=False)
+    assert snapshot(run) == before
+
+
+def test_a_resume_with_another_network_changes_nothing(run: Path) -> None:
+    ckpt = sorted((run / "checkpoints").glob("ppo_*_steps.zip"))[0]
+    before = snapshot(run)
+    wider = {**TINY, "ppo": {**TINY["ppo"], "net_arch": [8, 8]}}
+    with pytest.raises(ValueError, match=r"ppo\.net_arch: the run config says \[8, 8\], the checkpoint's network"):
+        train(wider, output_dir=run, resume=ckpt, progress_bar=False)
+    assert snapshot(run) == before
+
+
 def test_a_non_empty_output_folder_needs_resume_or_overwrite(run: Path) -> None:
     before = snapshot(run)
     with pytest.raises(ValueError, match=r"output_dir: .* is not empty .*pass --resume CHECKPOINT .* --overwrite"):
