@@ -147,6 +147,9 @@ def evaluate_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot-episodes", type=int, default=2, help="episodes to plot per policy (the first N seeds; 2)")
     p.add_argument("--no-plots", action="store_true", help="metrics only")
     p.add_argument("--names", nargs="+", help="display names of the policies, in order")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace the evaluation files of a non-empty --output folder (without it such a folder is "
+                        "refused before any episode runs)")
     p.add_argument("--rigid-reference", action="store_true",
                    help="also run each policy on the rigid equivalent (slosh: false) of the same episodes and report "
                         "slosh/rigid per headline metric with paired 95 %% CIs (rigid_reference*.md/json, the paired "
@@ -161,7 +164,7 @@ def main_evaluate(argv: list[str] | None = None) -> int:
     result = evaluate(args.policies, episodes=args.episodes, seed=args.seed, env_id=args.env_id,
                       env_kwargs=args.env_kwargs, output_dir=args.output, plot_episodes=args.plot_episodes,
                       plots=not args.no_plots, success={"error_deg": args.tol_deg, "rate_deg_s": args.tol_rate},
-                      names=args.names)
+                      names=args.names, overwrite=args.overwrite)
     if args.rigid_reference:
         from agents.comparison import report_rigid_reference
 

@@ -27,5 +27,5 @@ def main_demo(argv: list[str] | None = None) -> int:
 
     print(f"evaluating {args.model}, the MRP PD and eigenaxis-slew baselines on {args.episodes} seeded episodes")
     evaluate([str(args.model), "baseline:mrp_pd", "baseline:eigenaxis_slew"], episodes=args.episodes, seed=args.seed,
-             output_dir=args.output, names=["ppo", "mrp_pd", "eigenaxis_slew"])
+             output_dir=args.output, names=["ppo", "mrp_pd", "eigenaxis_slew"], overwrite=True)
     return 0

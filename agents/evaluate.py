@@ -29,6 +29,7 @@ from typing import Any
 from agents.baselines import MRPFeedback
 from agents.policies import Policy, load_policy, run_config_of
 from agents.rollout import DEFAULT_SUCCESS, run_episodes, summarize
+from agents.run_files import check_evaluation_folder
 from slosh_gym.config import check_int
 from slosh_gym.resources import model_path
 
@@ -119,9 +120,10 @@ def resolve_env(specs: list[str], env_id: str | None = None,
 def evaluate(policies: list[str | Policy], episodes: int = 100, seed: int = 10_000, env_id: str | None = None,
              env_kwargs: dict[str, Any] | None = None, output_dir: str | Path | None = "eval",
              plot_episodes: int | list[int] = 2, plots: bool = True, success: dict[str, float] | None = None,
-             names: list[str] | None = None, verbose: bool = True) -> dict[str, Any]:
+             names: list[str] | None = None, verbose: bool = True, overwrite: bool = False) -> dict[str, Any]:
     """Evaluate each policy on seeds ``seed .. seed + episodes - 1``; write the files into
-    ``output_dir`` (None: nothing written) and return {"summaries", "episodes", "files"}."""
+    ``output_dir`` (None: nothing written; a non-empty folder only with ``overwrite``, which
+    replaces its evaluation files) and return {"summaries", "episodes", "files"}."""
     check_int("episodes", episodes, 1)
     if not policies:
         raise ValueError("policies: name at least one policy")
@@ -131,6 +133,7 @@ def evaluate(policies: list[str | Policy], episodes: int = 100, seed: int = 10_0
     seeds = list(range(seed, seed + episodes))
     out = Path(output_dir) if output_dir is not None else None
     if out:
+        check_evaluation_folder(out, overwrite)
         out.mkdir(parents=True, exist_ok=True)
     chosen = list(range(plot_episodes)) if isinstance(plot_episodes, int) else list(plot_episodes)
     results: dict[str, tuple[list[dict[str, Any]], list[Any]]] = {}

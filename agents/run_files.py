@@ -178,6 +178,34 @@ def check_output_folder(out: Path, resume: bool, overwrite: bool) -> None:
                          f"(its records are appended to) or --overwrite to replace it, or choose another --output")
 
 
+# what 'slosh-gym evaluate' writes into its output folder (and --overwrite replaces)
+EVALUATION_FILES = ("summary.json", "summary.csv", "summary.md", "comparison.png", "*_episodes.csv",
+                    "episode_*_seed*.png", "rigid_reference_*.md", "rigid_reference_*.json", "rigid_reference_*.png")
+
+
+def check_evaluation_folder(out: Path, overwrite: bool) -> None:
+    """Before an evaluation runs: ``out`` must be (or become) a folder, and an empty one unless
+    ``overwrite`` (then its earlier evaluation files are removed, nothing else); ``ValueError``
+    naming the path otherwise, so no episode runs for files that could not be written."""
+    for parent in (out, *out.parents):
+        if parent.exists() and not parent.is_dir():
+            raise ValueError(f"--output: {str(parent)!r} is a file, not a folder"
+                             + (f" (in {str(out)!r})" if parent != out else ""))
+    if not out.is_dir():
+        return
+    written = [p for pattern in EVALUATION_FILES for p in out.glob(pattern)]
+    blocked = [p.name for p in written if p.is_dir()]
+    if blocked:
+        raise ValueError(f"--output: {str(out)!r} holds folder(s) {blocked} where evaluate writes files")
+    content = sorted(p.name for p in out.iterdir())
+    if content and not overwrite:
+        raise ValueError(f"--output: {str(out)!r} is not empty ({', '.join(content[:6])}"
+                         f"{', ...' if len(content) > 6 else ''}); pass --overwrite to replace its evaluation "
+                         "files, or choose another --output (two evaluations' files would mix)")
+    for p in written:
+        p.unlink()
+
+
 def clear_run(out: Path) -> None:
     """Remove a run's own entries (``RUN_ENTRIES``) from its folder (``--overwrite``)."""
     for name in RUN_ENTRIES:

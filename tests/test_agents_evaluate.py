@@ -29,6 +29,42 @@ def test_evaluate_command_writes_metrics_and_plots(tmp_path, capsys):
     assert "mrp_pd" in printed and "success" in printed
 
 
+def _evaluate_into(out, *extra):
+    return main_evaluate(["baseline:mrp_pd", "--episodes", "1", "--env-kwargs", '{"task": "pointing_easy"}',
+                          "--no-plots", "--output", str(out), *extra])
+
+
+def test_evaluate_refuses_an_output_it_cannot_write_before_any_episode(tmp_path, capsys, monkeypatch):
+    import agents.evaluate
+
+    def never(*args, **kwargs):
+        raise AssertionError("an episode ran")
+
+    monkeypatch.setattr(agents.evaluate, "run_episodes", never)
+    (tmp_path / "a_file").write_text("mine")
+    with pytest.raises(ValueError, match=r"--output: '.*a_file' is a file, not a folder \(in '.*a_file/ev'\)"):
+        _evaluate_into(tmp_path / "a_file" / "ev")
+    (tmp_path / "held" / "summary.json").mkdir(parents=True)
+    with pytest.raises(ValueError, match=r"holds folder\(s\) \['summary.json'\] where evaluate writes files"):
+        _evaluate_into(tmp_path / "held", "--overwrite")
+    assert (tmp_path / "a_file").read_text() == "mine"
+
+
+def test_evaluate_into_a_non_empty_folder_needs_overwrite_which_keeps_other_files(tmp_path):
+    out = tmp_path / "ev"
+    assert _evaluate_into(out) == 0
+    first = (out / "summary.json").read_text()
+    (out / "notes.txt").write_text("mine")
+    with pytest.raises(ValueError, match=r"is not empty \(mrp_pd_episodes.csv, notes.txt, summary.csv.*--overwrite"):
+        _evaluate_into(out)
+    assert (out / "summary.json").read_text() == first
+    (out / "random_episodes.csv").write_text("stale")  # an earlier evaluation's policy
+    assert _evaluate_into(out, "--overwrite", "--seed", "20") == 0
+    assert sorted(p.name for p in out.iterdir()) == ["mrp_pd_episodes.csv", "notes.txt", "summary.csv",
+                                                     "summary.json", "summary.md"]
+    assert json.loads((out / "summary.json").read_text())["seeds"] == [20, 20]
+
+
 def test_burn_metrics_include_delta_v(tmp_path):
     from agents.evaluate import evaluate
 
