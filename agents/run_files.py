@@ -216,6 +216,21 @@ def clear_run(out: Path) -> None:
             path.unlink(missing_ok=True)
 
 
+def read_json(path: Path, keys: tuple[str, ...] = ()) -> dict[str, Any]:
+    """The JSON object in one of a run's records; ``ValueError`` naming the file if it is cut off,
+    not an object or lacks one of ``keys``."""
+    try:
+        data = json.loads(path.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{path}: not a readable JSON record of the run ({exc}); a cut-off or edited file: "
+                         "restore it, or start the run anew with --overwrite") from None
+    missing = [k for k in keys if not isinstance(data, dict) or k not in data]
+    if not isinstance(data, dict) or missing:
+        raise ValueError(f"{path}: not a record of the run (expected a JSON object with {list(keys)}; "
+                         f"missing {missing or 'an object'}); restore it, or start the run anew with --overwrite")
+    return data
+
+
 class RunFolder:
     """The records of the run in ``out``: run_info parts, evaluations, the best model's score."""
 
@@ -226,14 +241,14 @@ class RunFolder:
         best = out / "best" / "eval.json"
         self.best_key: tuple[float, float] = (-1.0, -float("inf"))
         if best.exists():
-            row = json.loads(best.read_text())
+            row = read_json(best, ("success_rate", "mean_return"))
             self.best_key = (float(row["success_rate"]), float(row["mean_return"]))
 
     def _earlier_parts(self) -> list[dict[str, Any]]:
         path = self.out / "run_info.json"
         if not path.exists():
             return []
-        info = json.loads(path.read_text())
+        info = read_json(path)
         config = self.out / "config.yaml"
         if config.exists():
             info.setdefault("config", loads(config.read_text(), str(config)))

@@ -102,6 +102,17 @@ def test_a_resume_checkpoint_without_its_statistics_changes_nothing(run: Path, t
     assert snapshot(run) == before
 
 
+@pytest.mark.parametrize("record", ["run_info.json", "best/eval.json"])
+def test_a_cut_off_run_record_on_resume_is_named_and_changes_nothing(run: Path, record: str) -> None:
+    text = (run / record).read_text()
+    (run / record).write_text(text[: len(text) // 2])
+    ckpt = sorted((run / "checkpoints").glob("ppo_*_steps.zip"))[-1]
+    before = snapshot(run)
+    with pytest.raises(ValueError, match=rf"{record}: not a readable JSON record of the run .*--overwrite"):
+        train(TINY, output_dir=run, resume=ckpt, progress_bar=False)
+    assert snapshot(run) == before
+
+
 def test_a_resume_with_another_network_changes_nothing(run: Path) -> None:
     ckpt = sorted((run / "checkpoints").glob("ppo_*_steps.zip"))[0]
     before = snapshot(run)
