@@ -98,3 +98,19 @@ def test_render_without_a_mode_warns_and_returns_none() -> None:
 def test_an_unknown_render_mode_is_rejected() -> None:
     with pytest.raises(ValueError, match="render_mode: must be one of"):
         gym.make("SloshGym/Pointing-v0", render_mode="ascii")
+
+
+def test_an_env_that_rendered_copies_and_the_copy_renders_and_steps_the_same() -> None:
+    import copy
+    import pickle
+
+    env = gym.make("SloshGym/Pointing-v1", render_mode="rgb_array")
+    env.reset(seed=3)
+    env.step(env.action_space.sample())
+    frame = env.render()
+    clones = [pickle.loads(pickle.dumps(env)), copy.deepcopy(env)]  # a Pillow font does not pickle
+    zero = np.zeros(env.action_space.shape, dtype=np.float32)
+    obs = env.step(zero)[0]
+    for clone in clones:
+        np.testing.assert_array_equal(clone.render(), frame)
+        np.testing.assert_array_equal(clone.step(zero)[0], obs)

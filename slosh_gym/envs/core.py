@@ -328,6 +328,11 @@ class SloshEnv(gym.Env[np.ndarray, np.ndarray]):
         sc = self.spacecraft
         return self._renderer.draw(self.model, sc.p, sc.x, self._ep[0], self._obs, self._out[0], sc.time)
 
+    def __getstate__(self) -> dict[str, Any]:
+        """Pickle, cloudpickle and deepcopy leave the renderer behind (a figure, fonts, a window:
+        nothing of the env's state); the copy draws a new one at its first ``render()``."""
+        return {**self.__dict__, "_renderer": None}
+
     def close(self) -> None:
         if self._renderer is not None:
             self._renderer.close()
