@@ -105,22 +105,14 @@ class Spacecraft:
         """Hold an external torque L_B [N m], thruster throttles in [0, 1] and reaction-wheel
         motor torque commands [N m] (limited by the core: ``reaction_wheel.limit_input``) from now on."""
         if torque_B is not None:
-            tq = check_real_array("torque_B", torque_B)
-            if tq.shape != (3,) or not np.all(np.isfinite(tq)):
-                raise ValueError(f"torque_B: must be 3 finite numbers (got {torque_B!r})")
-            self.u[L.U_TORQUE_B:L.U_TORQUE_B + 3] = tq
+            self.u[L.U_TORQUE_B:L.U_TORQUE_B + 3] = _finite_vector("torque_B", torque_B, 3)
         if throttle is not None:
-            th = check_real_array("throttle", throttle)
-            if th.shape != (self.n_thrusters,) or not np.all(np.isfinite(th)):
-                raise ValueError(f"throttle: must be {self.n_thrusters} finite numbers (got {throttle!r})")
+            th = _finite_vector("throttle", throttle, self.n_thrusters)
             if np.any(th < 0.0) or np.any(th > 1.0):
                 raise ValueError(f"throttle: must lie in [0, 1] (got {th.tolist()})")
             self.u[self._u_throttle] = th
         if wheel_torque is not None:
-            wt = np.asarray(wheel_torque, dtype=float)
-            if wt.shape != (self.n_wheels,) or not np.all(np.isfinite(wt)):
-                raise ValueError(f"wheel_torque: must be {self.n_wheels} finite numbers (got {wheel_torque!r})")
-            self.u[self._u_wheel] = wt
+            self.u[self._u_wheel] = _finite_vector("wheel_torque", wheel_torque, self.n_wheels)
 
     def step(self, dt: float, n_steps: int = 1, torque_B: Any = None, throttle: Any = None,
              wheel_torque: Any = None) -> None:
@@ -235,3 +227,12 @@ class Spacecraft:
             if tank_index >= 0:
                 total[tank_index] += self.x[x_mass]
         return total
+
+
+def _finite_vector(name: str, value: Any, size: int) -> np.ndarray:
+    """``value`` as ``size`` finite real numbers (no booleans, strings or complex numbers);
+    ``ValueError`` naming the input otherwise."""
+    array = check_real_array(name, value)
+    if array.shape != (size,) or not np.all(np.isfinite(array)):
+        raise ValueError(f"{name}: must be {size} finite numbers (got {value!r})")
+    return array

@@ -181,13 +181,17 @@ def test_spherical_tank_length_is_its_diameter() -> None:
             parse(cfg)
 
 
-@pytest.mark.parametrize("torque", [[1j, 0.0, 0.0], ["1", "0", "0"], [True, False, False]])
-def test_spacecraft_inputs_must_be_real_numbers(torque: list[Any]) -> None:
+@pytest.mark.parametrize("entry", [1j, "1", True])
+@pytest.mark.parametrize("name", ["torque_B", "throttle", "wheel_torque"])
+def test_spacecraft_inputs_must_be_real_numbers(name: str, entry: Any) -> None:
     from slosh_gym.spacecraft import Spacecraft
 
-    sc = Spacecraft(memo_case())
-    with pytest.raises(ValueError, match=r"torque_B: must be real numbers \(dtype"):
-        sc.step(0.01, 1, torque_B=torque)
+    sc = Spacecraft("geo_sat_2000kg_wheels")
+    size = {"torque_B": 3, "throttle": sc.n_thrusters, "wheel_torque": sc.n_wheels}[name]
+    x0 = sc.x.copy()
+    with pytest.raises(ValueError, match=rf"{name}: must be real numbers \(dtype"):
+        sc.step(0.01, 1, **{name: [entry] * size})
+    np.testing.assert_array_equal(sc.x, x0)
 
 
 def test_huge_direction_is_normalised_without_overflow() -> None:
