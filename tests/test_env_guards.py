@@ -44,6 +44,32 @@ def test_sb3_adapter_step_before_reset_raises_reset_needed() -> None:
     venv.close()
 
 
+@pytest.mark.parametrize(("env_id", "kwargs", "message"), [
+    ("CartPole-v1", {}, r"env_id: must name a slosh_gym environment with a native vector env \(got 'CartPole-v1'"),
+    ("SloshGym/Nope-v0", {}, r"env_id: .*doesn't exist"),
+    ("SloshGym/Pointing-v1", {"vectorization_mode": "sync"}, r"vectorization_mode: .* \(got 'sync'"),
+    ("SloshGym/Pointing-v1", {"autoreset_mode": "NextStep"}, r"autoreset_mode: .*SAME_STEP.* \(got 'NextStep'\)"),
+])
+def test_sb3_adapter_names_what_it_cannot_wrap(env_id: str, kwargs: dict[str, Any], message: str) -> None:
+    pytest.importorskip("stable_baselines3")
+    from slosh_gym.envs.sb3 import make_sb3_vec_env
+
+    with pytest.raises(ValueError, match=message):
+        make_sb3_vec_env(env_id, 2, **kwargs)
+
+
+def test_sb3_adapter_takes_an_explicit_same_step_autoreset() -> None:
+    pytest.importorskip("stable_baselines3")
+    from gymnasium.vector import AutoresetMode
+
+    from slosh_gym.envs.sb3 import make_sb3_vec_env
+
+    venv = make_sb3_vec_env("SloshGym/Pointing-v1", 2, autoreset_mode=AutoresetMode.SAME_STEP,
+                            vectorization_mode="vector_entry_point")
+    assert venv.reset().shape == (2, *venv.observation_space.shape)
+    venv.close()
+
+
 @pytest.mark.parametrize("action", [np.array([0.1 + 1j, 0.0, 0.0]), np.array(["0.1", "0", "0"]),
                                     [0.1, None, 0.0], np.array([True, False, True])])
 def test_non_real_actions_are_rejected(action: Any) -> None:

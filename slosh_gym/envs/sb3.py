@@ -25,7 +25,7 @@ from gymnasium.vector import AutoresetMode
 from stable_baselines3.common.vec_env import VecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvIndices, VecEnvObs, VecEnvStepReturn
 
-from slosh_gym.envs.vector import SloshVectorEnv
+from slosh_gym.envs.vector import SloshVectorEnv, autoreset_mode_of
 
 
 class SB3VecEnv(VecEnv):
@@ -94,8 +94,28 @@ class SB3VecEnv(VecEnv):
 
 
 def make_sb3_vec_env(env_id: str, num_envs: int, **kwargs: Any) -> SB3VecEnv:
-    """``gym.make_vec(env_id, num_envs, **kwargs)`` (the native batch) as an SB3 ``VecEnv``."""
-    batch = gym.make_vec(env_id, num_envs=num_envs, autoreset_mode=AutoresetMode.SAME_STEP, **kwargs)
-    if not isinstance(batch, SloshVectorEnv):
-        raise ValueError(f"env_id: must name a slosh_gym environment with a native vector env (got {env_id!r})")
+    """``gym.make_vec(env_id, num_envs, **kwargs)`` (the native batch) as an SB3 ``VecEnv``.
+
+    SB3's conventions need the native batch with same-step autoresets: ``ValueError`` naming the
+    argument, before anything is made, for an env id without slosh_gym's vector env, another
+    ``vectorization_mode`` or another ``autoreset_mode``."""
+    try:
+        entry = gym.spec(env_id).vector_entry_point
+    except gym.error.Error as exc:
+        raise ValueError(f"env_id: {exc}") from None
+    if not (isinstance(entry, str) and entry.startswith("slosh_gym.")):
+        raise ValueError(f"env_id: must name a slosh_gym environment with a native vector env (got {env_id!r}; "
+                         "for other environments use stable-baselines3's make_vec_env)")
+    mode = kwargs.pop("vectorization_mode", None)
+    if mode not in (None, "vector_entry_point", gym.VectorizeMode.VECTOR_ENTRY_POINT):
+        raise ValueError(f"vectorization_mode: the SB3 adapter wraps the native vector env, "
+                         f"vector_entry_point (got {mode!r}; for SyncVectorEnv of single envs use "
+                         "stable-baselines3's DummyVecEnv)")
+    autoreset = kwargs.pop("autoreset_mode", AutoresetMode.SAME_STEP)
+    if autoreset_mode_of(autoreset) != AutoresetMode.SAME_STEP:
+        raise ValueError(f"autoreset_mode: the SB3 adapter needs AutoresetMode.SAME_STEP, SB3's own convention "
+                         f"(got {autoreset!r})")
+    batch = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point",
+                         autoreset_mode=AutoresetMode.SAME_STEP, **kwargs)
+    assert isinstance(batch, SloshVectorEnv), type(batch)
     return SB3VecEnv(batch)
