@@ -277,6 +277,21 @@ def main_export_onnx(argv: list[str] | None = None) -> int:
     return main_export(argv)
 
 
+# the extra that brings a missing top-level module (pyproject.toml's optional dependencies)
+EXTRA_OF_MODULE = {"onnx": "onnx", "onnxruntime": "onnx", "ray": "ray", "stable_baselines3": "train", "torch": "train",
+                   "tensorboard": "train", "rich": "train", "Basilisk": "validate", "moviepy": "render",
+                   "rl_zoo3": "zoo"}
+
+
+def missing_extra(exc: ImportError) -> str:
+    """One line for a missing optional dependency: the module and the extra that installs it."""
+    module = (exc.name or "").split(".")[0]
+    extra = EXTRA_OF_MODULE.get(module)
+    if extra is None or str(exc).startswith(("Ray is not installed", "Basilisk")):
+        return str(exc)
+    return f"{module} is not installed: this needs the '{extra}' extra (pip install \"slosh-gym[{extra}]\")"
+
+
 # sub-command -> (function(argv) -> exit code, one-line help)
 COMMANDS = {
     "demo": (main_demo, "the main job: shipped PPO policy vs the MRP baseline, metrics and plots"),
@@ -311,6 +326,9 @@ def main(argv: list[str] | None = None) -> int:
         return int(COMMANDS[command][0](argv[1:]) or 0)
     except ValueError as exc:  # bad input: the message names the field, file or argument
         print(f"slosh-gym {command}: error: {exc}", file=sys.stderr)
+        return 2
+    except ImportError as exc:  # an optional dependency: name the extra, no traceback
+        print(f"slosh-gym {command}: error: {missing_extra(exc)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"slosh-gym {command}: interrupted (files are written all or nothing: the earlier ones are intact)",

@@ -2,6 +2,7 @@
 
 import csv
 import json
+import re
 
 import pytest
 
@@ -113,3 +114,22 @@ def test_learning_curves_plot_every_run_from_its_evaluations_csv(tmp_path):
     with pytest.raises(ValueError, match=r"seed 3: evaluations.csv rows lack the column\(s\) \['mean_return'\]"):
         plot_learning_curves({"seed 3": [{"timesteps": "64", "success_rate": "0", "mean_final_error_deg": "1"}]},
                              tmp_path / "bad.png")
+
+
+@pytest.mark.parametrize(("argv", "blocked", "message"), [
+    (["export-onnx", "pointing_ppo", "-o", "x.onnx"], "onnx",
+     r"onnx is not installed: this needs the 'onnx' extra \(pip install \"slosh-gym\[onnx\]\"\)"),
+    (["sweep", "test_tiny_lr", "--output", "s"], "ray", r"Ray is not installed: .* need the 'ray' extra"),
+])
+def test_a_missing_extra_is_one_line_naming_it(argv, blocked, message, monkeypatch, tmp_path, capsys):
+    import sys
+
+    from agents.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setitem(sys.modules, blocked, None)  # import raises ModuleNotFoundError, as without the extra
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert re.search(message, err), err
+    assert list(tmp_path.iterdir()) == []
