@@ -90,6 +90,7 @@ class SpringMassConfig:
     damping: float = 0.0  # c [N s/m]
     rho: float = 0.0  # displacement from the rest point along pHat [m]
     rho_dot: float = 0.0  # [m/s]
+    stiffness_scaling: str = "fixed"  # fixed (Basilisk) | mass: k and c scale with mass / this mass
 
 
 @dataclass(frozen=True)
@@ -401,8 +402,11 @@ def _parse_thruster(k: int, d: Any) -> ThrusterConfig:
 
 def _parse_spring_mass(k: int, d: Any) -> SpringMassConfig:
     p = f"spring_masses[{k}]"
-    d = check_keys(p, d, {"name", "tank", "mass", "r_PB_B", "direction", "stiffness", "damping", "rho", "rho_dot"},
-                   {"name", "mass", "r_PB_B", "direction", "stiffness"})
+    d = check_keys(p, d, {"name", "tank", "mass", "r_PB_B", "direction", "stiffness", "damping", "rho", "rho_dot",
+                          "stiffness_scaling"}, {"name", "mass", "r_PB_B", "direction", "stiffness"})
+    scaling = d.get("stiffness_scaling", "fixed")
+    if scaling not in ("fixed", "mass"):
+        raise field_error(f"{p}.stiffness_scaling", "must be fixed or mass", scaling)
     tank = d.get("tank")
     return SpringMassConfig(
         name=check_name(f"{p}.name", d["name"]),
@@ -414,6 +418,7 @@ def _parse_spring_mass(k: int, d: Any) -> SpringMassConfig:
         damping=check_non_negative(f"{p}.damping", d.get("damping", 0.0)),
         rho=check_number(f"{p}.rho", d.get("rho", 0.0)),
         rho_dot=check_number(f"{p}.rho_dot", d.get("rho_dot", 0.0)),
+        stiffness_scaling=scaling,
     )
 
 

@@ -26,6 +26,22 @@ class DynamicsDivergedError(FloatingPointError):
     """The state stopped being finite during integration (the last finite state is kept)."""
 
 
+def spring_step_error(names: list[str], p: np.ndarray, ip: np.ndarray, x: np.ndarray, dt: float,
+                      step: str = "dt") -> str | None:
+    """What is wrong, if a spring mass's mode at the state ``x`` is beyond RK4's stability for
+    the step ``dt`` (``spring_mass.step_limits``), naming the first such spring mass; else None."""
+    if not names:
+        return None
+    limit, rate, mass = spring_mass.step_limits(p, ip, x)
+    bad = np.flatnonzero(dt > limit)
+    if not bad.size:
+        return None
+    j = int(bad[0])
+    return (f"spring_masses[{j}] {names[j]!r}: its mode (|lambda| = {rate[j]:.4g} rad/s at {mass[j]:.4g} kg of "
+            f"slosh mass) needs an RK4 step below {limit[j]:.4g} s ({step}={dt}); use a smaller step, or "
+            "stiffness_scaling: mass, which keeps the analogy's mode frequency as the tank drains")
+
+
 def build_arrays(cfg: SpacecraftConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(ip, p, x0) of the compiled model for a validated config: each effector type packs its
     own config section into the blocks the layout tables give it."""
@@ -82,6 +98,7 @@ class Spacecraft:
         self.n_tanks = len(self.config.tanks)
         self.n_thrusters = len(self.config.thrusters)
         self.n_spring_masses = len(self.config.spring_masses)
+        self._spring_names = [c.name for c in self.config.spring_masses]
         self.n_wheels = len(self.config.reaction_wheels)
         self.u = np.zeros(self.ip[L.IP_N_U])
         self._u_throttle = L.table(self.ip, THRUSTER)[:, L.ROW_U].copy()
@@ -122,6 +139,9 @@ class Spacecraft:
         if int(n_steps) != n_steps or n_steps < 0:
             raise ValueError(f"n_steps: must be a whole number >= 0 (got {n_steps!r})")
         self.set_inputs(torque_B, throttle, wheel_torque)
+        stiff = spring_step_error(self._spring_names, self.p, self.ip, self.x, dt)
+        if stiff:
+            raise ValueError(stiff)
         start = self.x.copy()
         status = rk4_run(self.p, self.ip, self.x, self.u, float(dt), int(n_steps), self.scratch)
         if status == NON_FINITE:
@@ -130,6 +150,11 @@ class Spacecraft:
                 f"state became non-finite within {n_steps} steps of dt={dt} from t={self.time}; "
                 "state restored to the start of the call (stiff damping needs a smaller dt)"
             )
+        stiff = spring_step_error(self._spring_names, self.p, self.ip, self.x, dt)  # its tank drained in the call
+        if stiff:
+            self.x[:] = start
+            raise DynamicsDivergedError(f"{stiff}; the slosh mass drained within {n_steps} steps from "
+                                        f"t={self.time}, state restored to the start of the call")
         self.time += dt * n_steps
 
     def effector_blocks(self, vec: np.ndarray) -> dict[str, np.ndarray]:

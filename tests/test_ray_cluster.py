@@ -227,3 +227,14 @@ def test_sweep_refuses_an_address_nothing_answers_before_starting(tmp_path: Path
     with pytest.raises(ValueError, match=r"--address 127\.0\.0\.1:1: no Ray cluster reachable"):
         run_sweep("test_tiny_lr", address="127.0.0.1:1", output_dir=tmp_path / "s")
     assert not (tmp_path / "s").exists()
+
+
+def test_no_address_starts_a_local_instance_beside_a_running_cluster(cluster: str) -> None:
+    code = ("from agents.ray_cluster import connect\n"
+            "print(connect(None, num_cpus=1).get_runtime_context().gcs_address)\n")
+    for env in ({}, {"RAY_ADDRESS": cluster}):  # neither the address file nor RAY_ADDRESS is joined
+        done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=180,
+                              env={**os.environ, **env})
+        assert done.returncode == 0, done.stderr[-3000:]
+        address = done.stdout.strip().splitlines()[-1]
+        assert address and address != cluster, address

@@ -91,3 +91,55 @@ def test_bad_spring_fields_name_the_field(field: str, value: Any, message: str) 
     cfg = memo_case(spring_masses=[spring("a", **{field: value})])
     with pytest.raises(ValueError, match=message):
         load_spacecraft_config(cfg)
+
+
+def drained_spring_case(scaling: str) -> dict[str, Any]:
+    """The spring-fed tank of the validation scenario with little propellant left: 0.2 kg of
+    slosh mass on a 400 N/m spring (|lambda| = 44.7 rad/s, RK4 stable below dt = 0.062 s)."""
+    cfg = S.spring_tank_case()
+    cfg["tanks"][0]["propellant_mass"] = 0.5
+    cfg["spring_masses"] = [{**cfg["spring_masses"][0], "mass": 0.2, "damping": 0.0, "stiffness_scaling": scaling}]
+    return cfg
+
+
+def test_a_step_beyond_the_spring_modes_stability_is_refused_before_it_runs() -> None:
+    sc = Spacecraft(drained_spring_case("fixed"))
+    x0 = sc.x.copy()
+    limit = 2.78 / math.sqrt(400.0 / 0.2)
+    with pytest.raises(ValueError, match=r"spring_masses\[0\] 'spring_a': its mode \(\|lambda\| = 44\.72 rad/s at 0\.2 kg"
+                                         rf" of slosh mass\) needs an RK4 step below {limit:.4g} s \(dt=0\.1\).*"
+                                         "stiffness_scaling: mass"):
+        sc.step(0.1, 10)
+    np.testing.assert_array_equal(sc.x, x0)
+    sc.step(0.05, 10)  # inside the limit: runs
+    assert np.all(np.isfinite(sc.x)) and abs(sc.spring_mass_states()[0, 0]) < 0.1
+
+
+def test_a_tank_drained_into_the_unstable_range_stops_the_call_and_restores_its_start() -> None:
+    sc = Spacecraft(drained_spring_case("fixed"))
+    x0 = sc.x.copy()
+    # the engine drains the tank in ~0.9 s: the slosh mass falls below the 0.05 s step's 0.039 kg bound
+    with pytest.raises(Exception, match=r"spring_masses\[0\] 'spring_a'.*drained within 15 steps.*restored") as info:
+        sc.step(0.05, 15, throttle=[0.5])
+    assert isinstance(info.value, FloatingPointError)
+    np.testing.assert_array_equal(sc.x, x0)
+
+
+def test_mass_scaled_stiffness_keeps_the_mode_as_the_tank_drains_and_conserves_energy() -> None:
+    sc = Spacecraft(drained_spring_case("mass"))
+    limit0 = spring_limit(sc)
+    sc.step(0.05, 15, throttle=[0.5])  # the same drain that the fixed spring cannot take
+    assert 0.0 < sc.spring_mass_states()[0, 2] < 0.05
+    assert spring_limit(sc) == pytest.approx(limit0, rel=1e-12) == 2.78 / math.sqrt(400.0 / 0.2)
+    cfg = memo_case(spring_masses=[spring("a", stiffness_scaling="mass"), spring("b", r_PB_B=[-0.4, 0.1, 0.3])])
+    worst, _ = run_drift(cfg, 1e-3, 10.0, record=10)
+    for key in QUANTITIES:  # no flow: the same mode as a fixed spring, energy and momentum conserved
+        assert worst[key] <= 1e-11, f"{key} drifted {worst[key]:.2e}"
+    with pytest.raises(ValueError, match=r"spring_masses\[0\]\.stiffness_scaling: must be fixed or mass \(got 'k'\)"):
+        load_spacecraft_config(memo_case(spring_masses=[spring("a", stiffness_scaling="k")]))
+
+
+def spring_limit(sc: Spacecraft) -> float:
+    from slosh_gym.dynamics.spring_mass import step_limits
+
+    return float(step_limits(sc.p, sc.ip, sc.x)[0][0])

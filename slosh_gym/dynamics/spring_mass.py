@@ -20,26 +20,34 @@ along pHat (``moving_mass.point_blocks`` minus ``moving_mass.axial_blocks``), an
 relative acceleration c_rho pHat to the right-hand sides (``moving_mass.relative_motion_rhs``).
 Its energy includes the spring's, k rho^2 / 2.
 
-k and c are constant while the mass depletes, as in Basilisk: the mode's frequency
-sqrt(k / m) rises as the tank drains (fixed-step RK4 needs dt < 2.8 sqrt(m / k)). A massless
-spring mass (an empty tank's) has no dynamics: its derivatives are zero, and the step that
-empties its tank puts it back at rest at r_PB.
+k and c are constant while the mass depletes, as in Basilisk (``stiffness_scaling: fixed``, the
+default): the mode's frequency sqrt(k / m) rises without bound as the tank drains, and fixed-step
+RK4 is stable only while |lambda| dt stays inside its stability region (``RK4_STABLE``; lambda
+the mode's eigenvalues, ``step_limits``). ``stiffness_scaling: mass`` scales k and c with the
+slosh mass, k m / m_ref and c m / m_ref (m_ref: the configured mass), so the mode keeps the
+frequency and damping ratio of the analogy at every fill. A massless spring mass (an empty
+tank's) has no dynamics: its derivatives are zero, and the step that empties its tank puts it
+back at rest at r_PB.
 """
 
 from __future__ import annotations
 
+import numpy as np
+
+from slosh_gym.dynamics import layout as L
 from slosh_gym.dynamics import moving_mass
 from slosh_gym.dynamics import vec3 as v
 from slosh_gym.dynamics.jit import inline as jit
 
 CONFIG_FIELD = "spring_masses"
 TANK_FED = True
-# p: k [N/m], c [N s/m], r_PB_B(3) rest point, pHat_B(3) unit direction
+# p: k [N/m], c [N s/m], r_PB_B(3) rest point, pHat_B(3) unit direction, m_ref [kg] (0: fixed k, c)
 P_SPRING_K = 0
 P_SPRING_C = 1
 P_SPRING_R_PB = 2
 P_SPRING_DIR = 5
-P_SIZE = 8
+P_SPRING_M_REF = 8
+P_SIZE = 9
 P_ANCHOR = P_SPRING_R_PB
 # x: rho [m], rhoDot [m/s], mass [kg]
 X_SPRING_RHO = 0
@@ -65,6 +73,14 @@ def position(p, po, x, xo):
 
 
 @jit
+def stiffness(p, po, m):
+    """(k, c) at slosh mass m: fixed, or scaled by m / m_ref (``stiffness_scaling: mass``)."""
+    m_ref = p[po + P_SPRING_M_REF]
+    scale = m / m_ref if m_ref > 0.0 else 1.0
+    return p[po + P_SPRING_K] * scale, p[po + P_SPRING_C] * scale
+
+
+@jit
 def mass_props(p, po, x, xo, co, link):
     """(m, m r_PcB, [I_B]) of the slosh mass as a point mass."""
     m = x[xo + X_SPRING_MASS]
@@ -79,7 +95,8 @@ def system_terms(p, po, x, xo, co, link, u, uo, omega, mdot, w, wo):
     m = x[xo + X_SPRING_MASS]
     e, r, rp = position(p, po, x, xo)
     inv_m = 1.0 / m if m > 0.0 else 0.0
-    spring = -p[po + P_SPRING_K] * x[xo + X_SPRING_RHO] - p[po + P_SPRING_C] * x[xo + X_SPRING_RHODOT]
+    k, c = stiffness(p, po, m)
+    spring = -k * x[xo + X_SPRING_RHO] - c * x[xo + X_SPRING_RHODOT]
     acc0 = v.add(v.cross(omega, v.cross(omega, r)), v.scale(2.0, v.cross(omega, rp)))
     c_rho = spring * inv_m - v.dot(e, acc0)
     v.store3(w, wo + W_MOTION, r)
@@ -112,7 +129,7 @@ def momentum_terms(p, po, x, xo, co, link, omega, mdot):
     _, r, rp = position(p, po, x, xo)
     m, s, sp, h, two_t = moving_mass.momentum_terms(x[xo + X_SPRING_MASS], r, rp, omega)
     rho = x[xo + X_SPRING_RHO]
-    return m, s, sp, h, two_t + p[po + P_SPRING_K] * rho * rho
+    return m, s, sp, h, two_t + stiffness(p, po, m)[0] * rho * rho
 
 
 @jit
@@ -134,4 +151,30 @@ def pack(cfg, p, x, c):
     p[P_SPRING_C] = cfg.damping
     p[P_SPRING_R_PB:P_SPRING_R_PB + 3] = cfg.r_PB_B
     p[P_SPRING_DIR:P_SPRING_DIR + 3] = cfg.direction
+    p[P_SPRING_M_REF] = cfg.mass if cfg.stiffness_scaling == "mass" else 0.0
     x[:] = cfg.rho, cfg.rho_dot, cfg.mass
+
+
+# |lambda| dt of RK4's stability boundary, rounded down: 2.785 on the negative real axis (an
+# overdamped mode), 2.828 on the imaginary axis (an undamped one)
+RK4_STABLE = 2.78
+
+
+def step_limits(p: np.ndarray, ip: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(largest stable RK4 step [s], |lambda| [1/s], mass [kg]) of every spring mass's mode
+    m rho'' + c rho' + k rho = 0 at the state ``x`` (p, x: one spacecraft's, or a batch's with a
+    leading axis); inf for a massless spring mass, which has no dynamics."""
+    from slosh_gym.dynamics.registry import SPRING_MASS
+
+    rows = L.table(ip, SPRING_MASS)
+    po, xo = rows[:, L.ROW_P] & L.OFFSET_MASK, rows[:, L.ROW_X] & L.OFFSET_MASK
+    m = x[..., xo + X_SPRING_MASS]
+    m_ref = p[..., po + P_SPRING_M_REF]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        scale = np.where(m_ref > 0.0, m / np.where(m_ref > 0.0, m_ref, 1.0), 1.0)
+        k, c = p[..., po + P_SPRING_K] * scale, p[..., po + P_SPRING_C] * scale
+        half = c / (2.0 * m)
+        # the eigenvalues -c/2m +- sqrt((c/2m)^2 - k/m): |lambda| = sqrt(k/m) while underdamped
+        rate = np.where(half * half > k / m, half + np.sqrt(np.maximum(half * half - k / m, 0.0)), np.sqrt(k / m))
+        rate = np.where(m > 0.0, rate, 0.0)
+        return np.where(rate > 0.0, RK4_STABLE / rate, np.inf), rate, m

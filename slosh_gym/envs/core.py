@@ -23,7 +23,7 @@ from gymnasium import spaces
 
 from slosh_gym.config import SpacecraftConfig, check_real_array
 from slosh_gym.dynamics import layout as L
-from slosh_gym.dynamics import pendulum
+from slosh_gym.dynamics import pendulum, spring_mass
 from slosh_gym.dynamics.integrator import OK, rk4_run
 from slosh_gym.dynamics.registry import PENDULUM, REACTION_WHEEL
 from slosh_gym.envs import kernels as K
@@ -37,6 +37,7 @@ from slosh_gym.spacecraft import (
     DynamicsDivergedError,
     Spacecraft,
     build_arrays,
+    spring_step_error,
     state_block,
     tank_fed_masses,
 )
@@ -128,6 +129,7 @@ class TaskModel:
         self.observation = ObservationLayout(spec.observation(self))
         self.constants = self._constants(n_torque)
         self.rest = np.array([pc.pHat_0[0] for pc in sc.pendulums], dtype=float).reshape(-1)
+        self.spring_names = [c.name for c in sc.spring_masses]
         # the rigid equivalent draws (and drops) the sloshing spacecraft's pendulum values: same episode per seed
         self.n_pend_drawn = len(task.spacecraft.pendulums)
         self.randomizer = Randomizer(task.randomization, sc, self.ip, self.p0, self.x0, self.n_pend_drawn)
@@ -223,6 +225,25 @@ class TaskModel:
         if task.steering is not None:
             ep["turn_axis_N"] = K.quat_rotate(q_rn, tuple(self._turn_axis_B(rng)))
         ep["prop0"] = K.propellant_total(p, self.ip, x)
+        stiff = spring_step_error(self.spring_names, p, self.ip, x, task.integrator_dt, "integrator_dt")
+        if stiff:
+            raise ValueError(f"{stiff} (this episode's draw: task.randomization, e.g. its fill_fraction)")
+
+    def stiff_springs(self, p: np.ndarray, x: np.ndarray) -> str | None:
+        """What is wrong when a spring mass's mode (its tank drained) outgrew the integrator step,
+        for one spacecraft's (p, x) or a batch's: the first such sub-env and spring mass; None
+        when none did (at no cost for spacecraft without spring masses)."""
+        if not self.spring_names:
+            return None
+        dt = self.task.integrator_dt
+        if x.ndim == 1:
+            return spring_step_error(self.spring_names, p, self.ip, x, dt, "integrator_dt")
+        bad = np.flatnonzero((dt > spring_mass.step_limits(p, self.ip, x)[0]).any(axis=1))
+        if not bad.size:
+            return None
+        i = int(bad[0])
+        first = spring_step_error(self.spring_names, p[i], self.ip, x[i], dt, "integrator_dt")
+        return f"sub-envs {bad.tolist()}: {first} (sub-env {i})"
 
     def _turn_axis_B(self, rng: np.random.Generator) -> np.ndarray:
         """A random unit vector normal to the thrust axis (drawn last, after the v0 draws)."""
@@ -302,6 +323,9 @@ class SloshEnv(gym.Env[np.ndarray, np.ndarray]):
         if rk4_run(sc.p, sc.ip, sc.x, sc.u, self._dt, self._substeps, sc.scratch) != OK:
             raise DynamicsDivergedError(f"state became non-finite after t={sc.time:.3f} s; reset the env "
                                         f"(integrator_dt={self._dt} may be too large)")
+        stiff = m.stiff_springs(sc.p, sc.x)
+        if stiff:
+            raise DynamicsDivergedError(f"after t={sc.time:.3f} s: {stiff}; reset the env")
         sc.time += self.task.control_period
         self._evaluate()
         if self.render_mode == "human":

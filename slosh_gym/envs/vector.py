@@ -187,6 +187,9 @@ class SloshVectorEnv(VectorEnv):
         if diverged.any():
             raise DynamicsDivergedError(f"sub-envs {np.flatnonzero(diverged).tolist()}: state became "
                                         f"non-finite; reset them (integrator_dt={self.task.integrator_dt})")
+        stiff = m.stiff_springs(self.P, self.X)
+        if stiff:
+            raise DynamicsDivergedError(f"{stiff}; reset them")
         if restarting:
             for i in np.flatnonzero(restart):
                 self._reset_arrays(i)

@@ -275,6 +275,9 @@ def build_basilisk(config: Any, dt: float, throttle: Sequence[float] | None = No
         po.nameOfMassState = f"slosh_mass_{j}"
         model.pendulums.append(_add_slosh_particle(model, po, pc.tank, tank_index))
     for j, smc in enumerate(cfg.spring_masses):
+        if smc.stiffness_scaling != "fixed":
+            raise ValueError(f"spring_masses[{j}].stiffness_scaling: Basilisk's linearSpringMassDamper keeps k and c "
+                             f"fixed; only 'fixed' can be cross-checked (got {smc.stiffness_scaling!r})")
         smd = linearSpringMassDamper.LinearSpringMassDamper()
         smd.ModelTag = f"spring_mass_{smc.name}"
         smd.k = smc.stiffness
