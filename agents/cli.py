@@ -13,11 +13,16 @@ import json
 import sys
 from typing import Any
 
-POLICY_HELP = ("a policy: a shipped PPO model by name (pointing_ppo, burn_ppo), a PPO model folder (e.g. "
-               "runs/pointing_ppo/best) or .zip saved by 'train' (its vecnormalize*.pkl beside it), "
-               "'baseline:mrp_pd' (MRP PD, torque actuation), "
-               "'baseline:mrp_pd_thrusters' (the same through RCS thruster allocation; needs "
-               "action_mode thrusters or both), optionally '@gains.yaml', or 'random'")
+def policy_help() -> str:
+    """The POLICY argument's help, listing what the package ships."""
+    from agents.baselines import BASELINES
+    from slosh_gym.resources import shipped_configs, shipped_models
+
+    return (f"a policy: a shipped PPO model by name ({', '.join(shipped_models())}), a PPO model folder (e.g. "
+            "runs/pointing_ppo/best) or .zip saved by 'train' (its vecnormalize*.pkl beside it), "
+            f"'baseline:NAME' with NAME one of {', '.join(BASELINES)} (the thruster baselines need action_mode "
+            "thrusters or both), optionally '@GAINS' (a gain file, or a shipped gain set: "
+            f"{', '.join(shipped_configs('baselines'))}), or 'random'")
 
 
 ADDRESS_HELP = ("join this Ray cluster: auto (the one 'ray start --head' started on this machine) or HOST:PORT of "
@@ -140,7 +145,7 @@ def evaluate_parser() -> argparse.ArgumentParser:
         epilog="examples:\n  slosh-gym evaluate pointing_ppo baseline:mrp_pd --episodes 100 --output eval/\n"
                "  slosh-gym evaluate baseline:mrp_pd_thrusters --env-kwargs '{\"action_mode\": \"thrusters\"}'",
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("policies", nargs="+", metavar="POLICY", help=POLICY_HELP)
+    p.add_argument("policies", nargs="+", metavar="POLICY", help=policy_help())
     p.add_argument("--episodes", type=_count, default=100, help="episodes per policy (default 100)")
     _env_args(p)
     p.add_argument("--output", default="eval", help="output folder (default ./eval)")
@@ -181,7 +186,7 @@ def rollout_parser() -> argparse.ArgumentParser:
                     "plot (attitude error, body rates, slosh, propellant, actions) and an .npz of each trajectory.",
         epilog="example:\n  slosh-gym rollout baseline:mrp_pd --episodes 3 --output rollouts/",
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("policy", metavar="POLICY", help=POLICY_HELP)
+    p.add_argument("policy", metavar="POLICY", help=policy_help())
     p.add_argument("--episodes", type=_count, default=1, help="episodes (default 1)")
     _env_args(p)
     p.add_argument("--output", default="rollouts", help="output folder (default ./rollouts)")

@@ -134,13 +134,14 @@ def evaluate(policies: list[str | Policy], episodes: int = 100, seed: int = 10_0
     out = Path(output_dir) if output_dir is not None else None
     if out:
         check_evaluation_folder(out, overwrite)
+    loaded = [load_policy(p) if isinstance(p, str) else p for p in policies]  # every spec checked first
+    if out:
         out.mkdir(parents=True, exist_ok=True)
     chosen = list(range(plot_episodes)) if isinstance(plot_episodes, int) else list(plot_episodes)
     results: dict[str, tuple[list[dict[str, Any]], list[Any]]] = {}
     files: list[str] = []
     reference = None  # the paired view's reference: the first baseline, else the first policy
-    for k, p in enumerate(policies):
-        pol = load_policy(p) if isinstance(p, str) else p
+    for k, pol in enumerate(loaded):
         name = names[k] if names and k < len(names) else pol.name
         base, j = name, 2
         while name in results:

@@ -284,6 +284,11 @@ def resolve_model_files(path: str | Path) -> tuple[Path, Path | None]:
     if p.suffix != ".zip":
         p = p.with_suffix(".zip")
     if not p.is_file():
+        from slosh_gym.resources import shipped_models
+
+        if not Path(path).suffix and len(Path(path).parts) == 1:  # meant as a shipped model's name?
+            raise ValueError(f"{path}: no such model folder or file, nor a shipped model (shipped: "
+                             f"{', '.join(shipped_models())})")
         raise ValueError(f"{p}: no such model file")
     candidates = [p.with_name(p.stem + "_vecnormalize.pkl"), p.parent / "vecnormalize.pkl"]
     if "_steps" in p.stem:  # CheckpointCallback naming: <prefix>_<n>_steps.zip, <prefix>_vecnormalize_<n>_steps.pkl

@@ -1,6 +1,7 @@
 """Joining Ray: an embedded local instance by default, or an existing cluster by address.
 
-``connect(None)`` starts a local Ray instance in this process (its CPUs: all of this machine's);
+``connect(None)`` starts a local Ray instance in this process (its CPUs: all of this machine's),
+never joining a cluster that already runs on this machine;
 ``connect("auto")`` joins the cluster named by ``RAY_ADDRESS``, else the one started on this
 machine by ``ray start --head`` (its address file in Ray's temp dir: ``$RAY_TMPDIR/ray``, else
 ``$TMPDIR/ray``, else ``/tmp/ray``, as Ray itself looks; a head started with ``--temp-dir`` is
@@ -78,7 +79,8 @@ def connect(address: str | None, **local_options: Any) -> Any:
     target = resolve_address(address)
     if not ray.is_initialized():
         if target is None:
-            ray.init(include_dashboard=False, log_to_driver=False, **local_options)
+            # "local": a new instance even where a cluster runs on this machine or RAY_ADDRESS is set
+            ray.init(address="local", include_dashboard=False, log_to_driver=False, **local_options)
         else:
             ray.init(address=target, log_to_driver=False)
     return ray

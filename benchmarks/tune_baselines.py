@@ -39,14 +39,17 @@ TASKS: dict[str, dict[str, Any]] = {
         "baselines": {"mrp_pd_ff": {}, "mrp_pd_ff_zv": {"shaper_frequency_scale": (0.9, 1.0, 1.1)},
                       "mrp_pd_ff_zvd": {"shaper_frequency_scale": (1.0,)}},
         "bandwidth": (0.5, 0.7, 0.85, 1.0, 1.2), "damping": (0.8, 1.0),
-        "fixed": {"thruster_max_torque": 140.0, "thrusters": True, "gyroscopic": True},
+        # the allocator reaches 144 N m in pitch/yaw: the torque limit is searched, not assumed
+        "torque_limit": (79.0, 110.0, 140.0),
+        "fixed": {"thrusters": True, "gyroscopic": True},
     },
     "pitch": {  # the thrust baselines track the programme's commanded rate (rate feed-forward, on by default)
         "env_id": "SloshGym/PitchProgram-v0", "kwargs": {},
         "baselines": {"mrp_pd_ff": {}, "mrp_pd_ff_zv": {"shaper_frequency_scale": (1.0,)},
                       "mrp_pd_ff_zvd": {"shaper_frequency_scale": (1.0,)}},
         "bandwidth": (0.5, 0.7, 0.85, 1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0), "damping": (0.8, 1.0),
-        "fixed": {"thruster_max_torque": 140.0, "thrusters": True, "gyroscopic": True},
+        "torque_limit": (79.0, 140.0),
+        "fixed": {"thrusters": True, "gyroscopic": True},
         # the burn must end on the programme's last direction, at rest: a candidate that wins the
         # RMS by swinging the slosh mass and ends the burn still turning is no flight controller
         "require_success": True,
@@ -55,7 +58,8 @@ TASKS: dict[str, dict[str, Any]] = {
         "env_id": "SloshGym/Burn-v0", "kwargs": {},
         "baselines": {"mrp_pd_ff": {}, "mrp_pd_ff_zv": {"shaper_frequency_scale": (1.0,)}},
         "bandwidth": (0.6, 1.2, 1.6, 2.0, 2.5, 3.0), "damping": (0.8, 1.0),
-        "fixed": {"thruster_max_torque": 18.0, "thrusters": True, "gyroscopic": True},
+        "torque_limit": (9.0, 18.0),  # geo_sat_2000kg's RCS: 18 N m per axis
+        "fixed": {"thrusters": True, "gyroscopic": True},
     },
     "pointing": {
         "env_id": "SloshGym/Pointing-v0", "kwargs": {},
@@ -74,8 +78,10 @@ def candidates(task: dict[str, Any], inertia: float, rigid: bool):
         if rigid and name in SHAPED:
             continue
         keys = list(extra)
-        for wc, z, *values in itertools.product(task["bandwidth"], task["damping"], *extra.values()):
+        for wc, z, limit, *values in itertools.product(task["bandwidth"], task["damping"],
+                                                       task.get("torque_limit", (None,)), *extra.values()):
             gains = {**task["fixed"], "K": round(4.0 * inertia * wc * wc, 1), "P": round(2.0 * z * inertia * wc, 1),
+                     **({} if limit is None else {"thruster_max_torque": limit}),
                      **dict(zip(keys, values, strict=True))}
             yield name, {"bandwidth": wc, "damping": z, **gains}
 

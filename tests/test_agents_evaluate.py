@@ -99,6 +99,27 @@ def test_train_help_names_every_shipped_run_config(capsys):
     assert all(name in text for name in shipped_configs("training"))
 
 
+@pytest.mark.parametrize("parser", [evaluate_parser, rollout_parser])
+def test_policy_help_lists_every_shipped_model_baseline_and_gain_set(parser, capsys):
+    from agents.baselines import BASELINES
+    from slosh_gym.resources import shipped_configs, shipped_models
+
+    with pytest.raises(SystemExit):
+        parser().parse_args(["--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    for name in (*shipped_models(), *BASELINES, *shipped_configs("baselines")):
+        assert name in text, name
+
+
+def test_an_unknown_model_name_lists_the_shipped_models(tmp_path):
+    from slosh_gym.resources import shipped_models
+
+    with pytest.raises(ValueError, match=r"pointng_ppo: no such model folder or file, nor a shipped model "
+                                         rf"\(shipped: {', '.join(shipped_models())}\)"):
+        main_evaluate(["pointng_ppo", "--episodes", "1", "--output", str(tmp_path / "ev")])
+    assert not (tmp_path / "ev").exists()
+
+
 def test_learning_curves_plot_every_run_from_its_evaluations_csv(tmp_path):
     from agents.plots import plot_learning_curves
 
