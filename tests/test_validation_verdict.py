@@ -88,6 +88,8 @@ def test_validate_exits_1_on_an_injected_discrepancy(quantity: str, scale: float
     from slosh_gym.validation.cli import main
 
     assert main(["--scenario", "tank_emptying_update_only"]) == 0
+    closing = capsys.readouterr().out.strip().splitlines()[-1]
+    assert closing == "validate: PASS: 1 of 1 scenario(s) agree with Basilisk within their targets"
     run = runs.run_slosh_gym
 
     def perturbed(*args, **kwargs) -> Trajectory:
@@ -98,4 +100,6 @@ def test_validate_exits_1_on_an_injected_discrepancy(quantity: str, scale: float
     monkeypatch.setattr(runs, "run_slosh_gym", perturbed)
     capsys.readouterr()
     assert main(["--scenario", "tank_emptying_update_only"]) == 1
-    assert "rows that fail" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "rows that fail" in out
+    assert out.strip().splitlines()[-1] == "validate: FAIL: 0 of 1 scenario(s) agree with Basilisk within their targets"

@@ -209,7 +209,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("rows that fail (above target and not within a documented difference's size):")
         for c, r, why in failed:
             print(f"  {c.scenario}: {r.quantity} {r.max_rel:.2e}: {why}")
+    print(verdict(results, ok))
     return 0 if ok else 1
+
+
+def verdict(results: list, ok: bool) -> str:
+    """The closing line: how many scenarios agree with Basilisk within their targets."""
+    passed = sum(c.passed() for c in results)
+    word = "PASS" if ok else "FAIL"
+    return f"validate: {word}: {passed} of {len(results)} scenario(s) agree with Basilisk within their targets"
 
 
 if __name__ == "__main__":  # pragma: no cover
