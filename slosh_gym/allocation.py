@@ -35,7 +35,7 @@ from slosh_gym.dynamics.jit import jit
 
 G0 = 9.80665  # standard gravity [m/s^2], as in the thruster's mass flow F / (Isp g0)
 MAX_ROWS = 6  # a wrench: 3 torque + 3 force components
-_TOL = 1e-11  # reduced-cost and pivot tolerance on the normalised problem
+_TOL = 1e-10  # reduced-cost (relative to its terms) and pivot tolerance on the normalised problem
 _STATUS = {0: "optimal", 1: "iteration limit"}
 
 
@@ -145,10 +145,11 @@ def _simplex(AT: np.ndarray, b: np.ndarray, c: np.ndarray, lo: np.ndarray, hi: n
             if is_basic[j] or hi[j] <= lo[j]:
                 continue
             d = c[j] - np.dot(y, AT[j])
-            if x[j] <= lo[j] and d < -_TOL:
+            tol = _TOL * (1.0 + np.sum(np.abs(y * AT[j])))  # the round-off of d: opposed columns tie
+            if x[j] <= lo[j] and d < -tol:
                 enter, direction = j, 1.0
                 break
-            if x[j] >= hi[j] and d > _TOL:
+            if x[j] >= hi[j] and d > tol:
                 enter, direction = j, -1.0
                 break
         if enter < 0:

@@ -122,6 +122,26 @@ def test_degenerate_geometries_match_the_reference_and_tiny_commands_scale() -> 
     assert scaled > 50  # the homogeneity check ran
 
 
+def test_the_kick_stage_with_an_offset_com_never_cycles() -> None:
+    """Opposed thrusters give reduced costs that are exact opposites; with the CoM off the axis
+    (the randomised hub offset) their round-off once made the simplex cycle between the two. A
+    recorded case of PitchProgram-v0's gain search (r_C = (-2.0, -3.8, 1946) mm), then random CoM
+    offsets and commands of the size the thrust baselines give."""
+    rcs, r_C = rcs_about_com("kick_stage")
+    cost = propellant_rates(rcs)
+    recorded = rcs_torque_matrix(rcs, np.array([-0.001977163688042709, -0.0037522030266223306, 1.9462464864020337]))
+    command = np.array([5.065690469703965, 5.450537712595513, -75.5904760132963])
+    u, s = allocate_scaled(recorded, command, cost)
+    assert s == pytest.approx(reference(recorded, command, cost)[0], rel=1e-12)
+    rng = np.random.default_rng(4)
+    for _ in range(3000):
+        B = rcs_torque_matrix(rcs, r_C + rng.normal(scale=[0.005, 0.005, 0.05]))
+        L = rng.normal(size=3) * rng.choice([0.1, 10.0, 80.0])
+        L *= rng.choice([1.0, 79.0 / np.abs(L).max()])  # some at the baselines' torque limit
+        u, s = allocate_scaled(B, L, cost)
+        np.testing.assert_allclose(B @ u, s * L, rtol=0, atol=1e-11 * max(np.abs(L).max(), 1.0))
+
+
 def test_zero_command_fires_nothing() -> None:
     rcs, r_C = rcs_about_com("geo_sat_2000kg")
     u, s = allocate_scaled(rcs_torque_matrix(rcs, r_C), np.zeros(3))
