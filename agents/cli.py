@@ -103,7 +103,8 @@ def sweep_parser() -> argparse.ArgumentParser:
                     "'ray' extra.",
         epilog="examples:\n  slosh-gym sweep test_tiny_lr --output /tmp/sweep\n"
                "  slosh-gym sweep test_tiny_lr --output /tmp/sweep --resume\n"
-               "  slosh-gym sweep my_sweep.yaml --address auto",
+               "  slosh-gym sweep my_sweep.yaml --address auto\n"
+               "  slosh-gym sweep my_sweep.yaml --address HEAD:6379 --storage s3://bucket/sweeps/mine",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     from slosh_gym.resources import shipped_configs
 
@@ -113,6 +114,10 @@ def sweep_parser() -> argparse.ArgumentParser:
     p.add_argument("--resume", action="store_true", help="continue the sweep in the output folder; finished "
                                                           "trials are kept, not re-run")
     p.add_argument("--address", help=ADDRESS_HELP)
+    p.add_argument("--storage", help="where Tune keeps the sweep's state and every trial's run folder: a local path, "
+                                     "a filesystem every node mounts, or cloud storage (s3://..., gs://...); every "
+                                     "node must reach it, which is checked before any trial starts (default: the "
+                                     "output folder, enough on one machine)")
     return p
 
 
@@ -120,7 +125,7 @@ def main_sweep(argv: list[str] | None = None) -> int:
     args = sweep_parser().parse_args(argv)
     from agents.sweep import run_sweep
 
-    out = run_sweep(args.sweep, resume=args.resume, address=args.address, output_dir=args.output)
+    out = run_sweep(args.sweep, resume=args.resume, address=args.address, output_dir=args.output, storage=args.storage)
     print(f"sweep tables in {out} (summary.md, summary.csv, results.csv, sweep.png)")
     return 0
 

@@ -135,7 +135,8 @@ def _train(cfg: dict[str, Any], run: RunFolder, info: dict[str, Any], checkpoint
     torch.set_num_threads(int(cfg["torch_threads"]))
     info["versions"]["ray"] = ray.__version__
     info["ray"] = {"requested": address or "local", "address": ray.get_runtime_context().gcs_address,
-                   "nodes": len(ray.nodes()), "cluster_cpus": ray.cluster_resources().get("CPU")}
+                   "nodes": sum(bool(n["Alive"]) for n in ray.nodes()),  # ray.nodes() lists dead ones too
+                   "cluster_cpus": ray.cluster_resources().get("CPU")}
     run.write_info(info)
     algo = PPO.from_checkpoint(str(checkpoint)) if checkpoint else ppo_config(cfg).build_algo()
     ev = cfg["eval"]

@@ -7,20 +7,29 @@ base run config, overrides for every trial, the searched fields (dotted run-conf
 as ``ppo.learning_rate``, ``ppo.net_arch``, ``env_kwargs.reward``), the seeds and the seeded
 evaluation that scores each trial. A configuration is one point of the search (every grid
 point, or one of ``num_samples`` random draws made up front from ``search_seed``); each
-(configuration, seed) pair is one Tune trial, one training run of either engine, in
-``DIR/trials/<config>_seed<seed>/``, which ends with ``result.json`` (the evaluation of its
-best policy through ``agents.evaluate``). Output::
+(configuration, seed) pair is one Tune trial, one training run of either engine. A trial
+trains in its node-local working folder, evaluates its best policy (``agents.evaluate``, into
+``result.json``) and reports the metrics to the driver with its whole run folder as a Tune
+checkpoint, so Tune's storage keeps it (``--storage``: a local path, a filesystem every node
+mounts, or cloud storage such as ``s3://bucket/sweeps``; default: ``DIR``). Nothing is read
+back from a worker's disk: the tables come from what the trials reported. Output::
 
-    sweep.yaml          the sweep as run; configurations.json: the configurations' fields
-    results.csv         one row per trial: configuration, seed, fields, evaluation metrics
-    summary.csv/.json/.md  per configuration: mean and 95 % CI across seeds of each metric
-    sweep.png           the sweep metric per configuration (mean, CI, each seed)
-    tune/               Tune's experiment state (for --resume)
+    DIR/sweep.yaml         the sweep as run; configurations.json: the configurations' fields
+    DIR/results.csv        one row per trial: configuration, seed, fields, evaluation metrics, run
+    DIR/summary.csv/.json/.md  per configuration: mean and 95 % CI across seeds of each metric
+    DIR/sweep.png          the sweep metric per configuration (mean, CI, each seed)
+    DIR/trials/<trial>     (local storage) the trial's run folder in the storage, linked
+    STORAGE/tune/          Tune's experiment state (for --resume) and each trial's run folder,
+                           <trial>/checkpoint_000000/ (config, models, evaluations, result.json)
 
-Every trial config is built and checked (``agents.run_config``: schema, engine, the env built
-once) before Tune starts; ``--address`` is checked for an answer too. A trial whose worker dies is retried
-(``max_failures``, Tune's FailureConfig); ``--resume`` continues an interrupted sweep, and a
-trial with ``result.json`` is never trained again.
+Before any trial starts: every trial config is built and checked (``agents.run_config``:
+schema, engine, the env built once), ``--address`` answers, and every node of the cluster
+writes a probe into the storage that the driver then reads back, reporting its slosh_gym
+version, so storage private to a node and nodes with another version are refused by name. A
+trial whose worker (or node) dies is retried (``max_failures``, Tune's FailureConfig);
+``--resume`` continues an interrupted sweep and never trains a finished trial again; a driver
+that died before Tune first saved its experiment state leaves nothing to resume, and the sweep
+starts afresh.
 """
 
 from __future__ import annotations
@@ -29,6 +38,7 @@ import copy
 import itertools
 import json
 import os
+import uuid
 from pathlib import Path
 from typing import Any
 
@@ -36,7 +46,7 @@ import numpy as np
 import yaml
 
 from agents.ray_cluster import connect, import_ray, resolve_address
-from agents.sweep_table import metric_rows, summarize_sweep, write_tables
+from agents.sweep_table import METRICS, summarize_sweep, write_tables
 from slosh_gym.resources import read_config
 
 SWEEP_DEFAULTS: dict[str, Any] = {
@@ -58,7 +68,7 @@ SWEEP_DEFAULTS: dict[str, Any] = {
     "output_dir": "runs/sweep",
 }
 DISTRIBUTIONS = ("choice", "uniform", "loguniform", "randint")
-RESULT_FILE = "result.json"
+RESULT_FILE = "result.json"  # in each trial's run folder: its evaluation
 
 
 def load_sweep(path: str | Path) -> dict[str, Any]:
@@ -163,32 +173,29 @@ def strip_meta(cfg: dict[str, Any]) -> dict[str, Any]:
 
 def run_trial(config: dict[str, Any]) -> None:
     """Tune's function trainable (``config["trial"]``: one of ``trial_configs``): train one
-    (configuration, seed), evaluate its best policy, write and report ``result.json``; a trial
-    that has one already reports it again."""
+    (configuration, seed) in the trial's node-local working folder, evaluate its best policy
+    into ``result.json``, and report the metrics with the run folder as a checkpoint (Tune
+    copies it into the storage)."""
     from ray import tune
 
     from agents.evaluate import evaluate
     from agents.train import train
 
     trial = config["trial"]
-    out = Path(trial["run_config"]["output_dir"])
-    done = out / RESULT_FILE
-    if not done.exists():
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "worker.json").write_text(json.dumps({"pid": os.getpid(), "host": os.uname().nodename}))
-        train(trial["run_config"], progress_bar=False, overwrite=True)  # unfinished: a retry starts it afresh
-        ev = trial["evaluation"]
-        cfg = trial["run_config"]
-        report = evaluate([str(out / "best")], episodes=int(ev["episodes"]), seed=int(ev["seed"]),
-                          env_id=cfg["env_id"], env_kwargs=cfg["env_kwargs"], output_dir=None, plots=False,
-                          verbose=False)
-        summary = next(iter(report["summaries"].values()))
-        result = {"config_id": trial["config_id"], "seed": trial["seed"], "fields": trial["fields"],
-                  "metrics": summary}
-        tmp = done.with_suffix(".tmp")
-        tmp.write_text(json.dumps(result, indent=1, default=float))
-        tmp.replace(done)  # whole or absent, whenever the process dies
-    tune.report(json.loads(done.read_text())["metrics"])
+    out = Path(tune.get_context().get_trial_dir()) / "run"  # on this node's disk
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "worker.json").write_text(json.dumps({"pid": os.getpid(), "host": os.uname().nodename}))
+    cfg = {**trial["run_config"], "output_dir": str(out)}
+    train(cfg, progress_bar=False, overwrite=True)  # unfinished: a retry starts it afresh
+    ev = trial["evaluation"]
+    report = evaluate([str(out / "best")], episodes=int(ev["episodes"]), seed=int(ev["seed"]),
+                      env_id=cfg["env_id"], env_kwargs=cfg["env_kwargs"], output_dir=None, plots=False,
+                      verbose=False)
+    summary = next(iter(report["summaries"].values()))
+    result = {"config_id": trial["config_id"], "seed": trial["seed"], "fields": trial["fields"], "metrics": summary}
+    (out / RESULT_FILE).write_text(json.dumps(result, indent=1, default=float))
+    tune.report({k: float(v) for k, v in summary.items() if isinstance(v, (int, float))},
+                checkpoint=tune.Checkpoint.from_directory(str(out)))
 
 
 def trial_name(trial: Any) -> str:
@@ -206,40 +213,137 @@ def trial_resources(config: dict[str, Any]) -> Any:
     return tune.PlacementGroupFactory([{"CPU": 1}] + [{"CPU": 1}] * runners)
 
 
+def storage_location(storage: str | Path) -> tuple[Any, str]:
+    """(pyarrow filesystem, path in it) of a storage path or URI (``s3://...``: as given)."""
+    from pyarrow import fs as pafs
+
+    text = str(storage)
+    if "://" not in text:
+        text = str(Path(text).resolve())
+    return pafs.FileSystem.from_uri(text)
+
+
+def check_storage(storage: str) -> list[dict[str, Any]]:
+    """Every alive node writes a probe into ``storage`` and reports its slosh_gym version; the
+    driver reads the probes back. ``ValueError`` naming the nodes whose probe it cannot see (the
+    storage is private to them) or that run another slosh_gym version. Returns the nodes."""
+    import ray
+    from ray.util.scheduling_strategies import NodeAffinitySchedulingStrategy
+
+    import slosh_gym
+
+    folder = f".slosh-gym-probe-{uuid.uuid4().hex[:12]}"
+
+    @ray.remote(num_cpus=0)
+    def probe(storage: str, folder: str) -> dict[str, Any]:
+        import slosh_gym as installed
+
+        filesystem, root = storage_location(storage)
+        node = ray.get_runtime_context().get_node_id()
+        filesystem.create_dir(f"{root}/{folder}", recursive=True)
+        with filesystem.open_output_stream(f"{root}/{folder}/{node}") as f:
+            f.write(b"ok")
+        return {"node": node, "host": os.uname().nodename, "version": installed.__version__}
+
+    from pyarrow import fs as pafs
+
+    filesystem, root = storage_location(storage)
+    existed = filesystem.get_file_info(root).type != pafs.FileType.NotFound
+    nodes = [n for n in ray.nodes() if n["Alive"]]
+    reports = ray.get([probe.options(scheduling_strategy=NodeAffinitySchedulingStrategy(n["NodeID"], soft=False))
+                       .remote(storage, folder) for n in nodes])
+    try:
+        seen = {Path(i.path).name for i in filesystem.get_file_info(pafs.FileSelector(f"{root}/{folder}"))}
+    except FileNotFoundError:
+        seen = set()
+    finally:  # the probes go, and the storage folder too if the probe made it
+        for made in (f"{root}/{folder}", *(() if existed else (root,))):
+            try:
+                filesystem.delete_dir(made)
+            except (FileNotFoundError, OSError):
+                pass
+    private = [f"{r['host']} ({r['node'][:8]})" for r in reports if r["node"] not in seen]
+    if private:
+        raise ValueError(f"--storage {storage}: node(s) {', '.join(private)} wrote their probe into it and this "
+                         f"driver cannot read it back: it is not storage the whole cluster shares (each node has "
+                         "its own disk there); give --storage a filesystem every node mounts, or cloud storage "
+                         "such as s3://bucket/path")
+    other = [f"{r['host']} ({r['node'][:8]}): {r['version']}" for r in reports if r["version"] != slosh_gym.__version__]
+    if other:
+        raise ValueError(f"cluster: node(s) run another slosh_gym version than this driver's "
+                         f"{slosh_gym.__version__}: {', '.join(other)}; install the same version on every node")
+    return reports
+
+
+def result_rows(results: Any) -> list[dict[str, Any]]:
+    """One row per finished trial of Tune's ResultGrid (what the trials reported), ordered by
+    configuration and seed: config_id, seed, fields, metrics, run (the run folder in storage)."""
+    rows = []
+    for r in results:
+        if r.error is not None or r.checkpoint is None or "success_rate" not in (r.metrics or {}):
+            continue
+        t = r.config["trial"]
+        rows.append({"config_id": t["config_id"], "seed": t["seed"], "fields": t["fields"],
+                     "metrics": {k: r.metrics[k] for k in METRICS if k in r.metrics}, "run": uri(r.checkpoint)})
+    return sorted(rows, key=lambda row: (row["config_id"], row["seed"]))
+
+
+def uri(checkpoint: Any) -> str:
+    """A checkpoint's location: its path on local storage, a URI on cloud storage."""
+    kind = checkpoint.filesystem.type_name
+    return checkpoint.path if kind == "local" else f"{kind}://{checkpoint.path}"
+
+
 def run_sweep(path: str | Path, resume: bool = False, address: str | None = None,
-              output_dir: str | Path | None = None, verbose: int = 1) -> Path:
-    """Run (or ``resume``) the sweep of a sweep file; return its output folder."""
+              output_dir: str | Path | None = None, verbose: int = 1, storage: str | None = None) -> Path:
+    """Run (or ``resume``) the sweep of a sweep file; return its output folder. ``storage``:
+    where Tune keeps its state and the trials' run folders (default: the output folder)."""
     sweep = load_sweep(path)
     out = Path(output_dir or sweep["output_dir"]).resolve()
     trials = trial_configs(sweep, out)
     for t in trials:
         t["evaluation"] = sweep["evaluation"]
-    tune_dir = out / "tune"
-    if tune_dir.exists() and not resume:
-        raise ValueError(f"{out}: holds a sweep already; continue it with --resume or choose another --output")
-    if resume and not tune_dir.exists():
-        raise ValueError(f"--resume: {tune_dir} does not exist (no sweep to resume there)")
     import_ray()
-    resolve_address(address)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "sweep.yaml").write_text(yaml.safe_dump({**sweep, "output_dir": str(out)}, sort_keys=False))
-    configs = {t["config_id"]: t["fields"] for t in trials}
-    (out / "configurations.json").write_text(json.dumps(configs, indent=1))
-    connect(address)
     from ray import tune
 
+    resolve_address(address)
+    storage = str(out) if storage is None else str(storage) if "://" in str(storage) else str(Path(storage).resolve())
+    filesystem, root = storage_location(storage)
+    experiment = f"{storage.rstrip('/')}/tune" if "://" in storage else str(Path(storage) / "tune")
+    saved = tune.Tuner.can_restore(experiment)
+    if saved and not resume:
+        raise ValueError(f"{experiment}: holds a sweep already; continue it with --resume or choose another "
+                         "--output/--storage")
+    from pyarrow import fs as pafs
+
+    unsaved = not saved and filesystem.get_file_info(f"{root}/tune").type != pafs.FileType.NotFound
+    if resume and not saved and not unsaved:
+        raise ValueError(f"--resume: {experiment} does not exist (no sweep to resume there)")
+    connect(address)
+    check_storage(storage)  # every check done: from here on the sweep writes
+    if unsaved:  # a driver that stopped before Tune first saved its state: no trial had finished
+        print(f"{experiment}: Tune never saved this sweep's state (its driver stopped before the first save); "
+              "starting it afresh", flush=True)
+        filesystem.delete_dir(f"{root}/tune")
+        resume = False
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "sweep.yaml").write_text(yaml.safe_dump({**sweep, "output_dir": str(out), "storage": storage},
+                                                   sort_keys=False))
+    configs = {t["config_id"]: t["fields"] for t in trials}
+    (out / "configurations.json").write_text(json.dumps(configs, indent=1))
     trainable = tune.with_resources(run_trial, trial_resources)
     if resume:
-        tuner = tune.Tuner.restore(str(tune_dir), trainable, resume_unfinished=True, resume_errored=True)
+        tuner = tune.Tuner.restore(experiment, trainable, resume_unfinished=True, resume_errored=True)
     else:
         tuner = tune.Tuner(
             trainable, param_space={"trial": tune.grid_search(trials)},
             tune_config=tune.TuneConfig(max_concurrent_trials=sweep["max_concurrent"], trial_name_creator=trial_name,
                                         trial_dirname_creator=trial_name),
-            run_config=tune.RunConfig(name="tune", storage_path=str(out), verbose=verbose,
-                                      failure_config=tune.FailureConfig(max_failures=int(sweep["max_failures"]))))
-    tuner.fit()
-    rows = metric_rows(out / "trials", RESULT_FILE)
+            run_config=tune.RunConfig(name="tune", storage_path=storage, verbose=verbose,
+                                      failure_config=tune.FailureConfig(max_failures=int(sweep["max_failures"])),
+                                      checkpoint_config=tune.CheckpointConfig(num_to_keep=1)))
+    rows = result_rows(tuner.fit())
+    link_runs(out, rows, storage)
     missing = sorted({f"{t['config_id']}_seed{t['seed']}" for t in trials}
                      - {f"{r['config_id']}_seed{r['seed']}" for r in rows})
     summaries = summarize_sweep(rows)
@@ -248,3 +352,16 @@ def run_sweep(path: str | Path, resume: bool = False, address: str | None = None
         raise RuntimeError(f"sweep {out}: trials {missing} did not finish (retried {sweep['max_failures']} times); "
                            "the finished ones are in the tables; run again with --resume")
     return out
+
+
+def link_runs(out: Path, rows: list[dict[str, Any]], storage: str) -> None:
+    """``out/trials/<trial>``: a link to each finished trial's run folder, where the storage is a
+    local path (cloud storage: the ``run`` column of results.csv names it)."""
+    if "://" in storage:
+        return
+    (out / "trials").mkdir(exist_ok=True)
+    for r in rows:
+        link = out / "trials" / f"{r['config_id']}_seed{r['seed']}"
+        if link.is_symlink() or link.exists():
+            link.unlink()
+        link.symlink_to(Path(r["run"]))

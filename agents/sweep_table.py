@@ -30,12 +30,6 @@ def mean_ci95(values: list[float]) -> tuple[float, float]:
     return float(x.mean()), float(t.ppf(0.975, x.size - 1) * x.std(ddof=1) / math.sqrt(x.size))
 
 
-def metric_rows(trials_dir: Path, result_file: str) -> list[dict[str, Any]]:
-    """One row per finished trial (``<trial>/<result_file>``), ordered by configuration and seed."""
-    rows = [json.loads(p.read_text()) for p in sorted(trials_dir.glob(f"*/{result_file}"))]
-    return sorted(rows, key=lambda r: (r["config_id"], r["seed"]))
-
-
 def summarize_sweep(rows: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
     """Per configuration: its fields, its seeds and {metric: {"mean", "ci95", "values"}}."""
     out: dict[str, dict[str, Any]] = {}
@@ -68,10 +62,10 @@ def write_tables(out: Path, rows: list[dict[str, Any]], summaries: dict[str, dic
     metrics = [k for k in METRICS if any(k in r["metrics"] for r in rows)]
     with open(out / "results.csv", "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["config_id", "seed", *fields, *metrics])
+        w.writerow(["config_id", "seed", *fields, *metrics, "run"])
         for r in rows:
             w.writerow([r["config_id"], r["seed"], *[json.dumps(r["fields"][k]) for k in fields],
-                        *[r["metrics"].get(k, "") for k in metrics]])
+                        *[r["metrics"].get(k, "") for k in metrics], r.get("run", "")])
     (out / "summary.json").write_text(json.dumps(summaries, indent=1, default=float))
     with open(out / "summary.csv", "w", newline="") as f:
         w = csv.writer(f)

@@ -32,6 +32,7 @@ import tempfile
 import time
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 import yaml
@@ -42,6 +43,7 @@ from agents.evaluate import evaluate  # noqa: E402
 from slosh_gym.resources import read_config  # noqa: E402
 
 BIN = Path(sys.executable).parent
+RAY_ROOT: list[Path] = []  # the private Ray temp dir of the running cluster fixture
 EPISODE_STEPS = 32
 
 
@@ -110,6 +112,7 @@ def cluster() -> Iterator[str]:
                                  "--node-ip-address=127.0.0.1", "--include-dashboard=false", "--num-cpus=2",
                                  "--disable-usage-stats"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                 start_new_session=True)
+        RAY_ROOT[:] = [root]
         try:
             wait_for_port(port, head, timeout=120)
             deadline = time.time() + 60  # `--address auto` reads the address file ray start writes
@@ -177,22 +180,25 @@ def test_sweep_on_the_cluster_retries_a_killed_trial_and_resumes_without_rerunni
     proc = subprocess.Popen([str(BIN / "slosh-gym"), "sweep", str(path), "--output", str(out), "--address", "auto"],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
-        victim = out / "trials" / "c000_seed0"
-        deadline = time.time() + 240
-        while not (victim / "worker.json").exists() and time.time() < deadline:
+        deadline, started = time.time() + 240, []  # the trial's node-local run folder, in Ray's temp dir
+        while not started and time.time() < deadline:
+            started = list(RAY_ROOT[0].rglob("c000_seed0/run/worker.json"))
             time.sleep(0.2)
-        assert (victim / "worker.json").exists(), "the trial never started"
+        assert started, "the trial never started"
         time.sleep(3.0)  # inside its training
-        assert not (victim / "result.json").exists(), "the trial finished before it could be killed"
-        first_pid = json.loads((victim / "worker.json").read_text())["pid"]
+        assert not (started[0].parent / "result.json").exists(), "the trial finished before it could be killed"
+        first_pid = json.loads(started[0].read_text())["pid"]
         os.kill(first_pid, signal.SIGKILL)
         log, _ = proc.communicate(timeout=480)
     finally:
         proc.kill()
     assert proc.returncode == 0, log[-4000:]
+    victim = out / "trials" / "c000_seed0"  # the run folder in the storage (here: the output folder)
+    assert victim.resolve().is_relative_to(out / "tune")
     assert json.loads((victim / "worker.json").read_text())["pid"] != first_pid  # retried in a new process
     rows = (out / "results.csv").read_text().splitlines()
     assert len(rows) == 1 + 2 and rows[1].startswith("c000,0,") and rows[2].startswith("c000,1,")
+    assert rows[1].endswith(str(victim.resolve()))  # the run column: where the storage keeps it
     summary = json.loads((out / "summary.json").read_text())
     assert summary["c000"]["seeds"] == [0, 1] and len(summary["c000"]["metrics"]["success_rate"]["values"]) == 2
     assert (out / "sweep.png").stat().st_size > 0 and "c000: learning_rate=0.001 | 2 |" in (
@@ -238,3 +244,106 @@ def test_no_address_starts_a_local_instance_beside_a_running_cluster(cluster: st
         assert done.returncode == 0, done.stderr[-3000:]
         address = done.stdout.strip().splitlines()[-1]
         assert address and address != cluster, address
+
+
+# --------------------------------------------------------------------------------------------
+# three nodes, each with a disk of its own: a head (no CPUs: trials run on the workers) and two
+# workers, each in a mount namespace whose /tmp is a tmpfs of its own (needs root)
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+@pytest.fixture(scope="module")
+def three_nodes() -> Iterator[dict[str, Any]]:
+    """Two worker nodes joining a head of their own; yields {"address", "workers": [Popen, ...]}."""
+    if os.geteuid() != 0 or shutil.which("unshare") is None:
+        pytest.skip("needs root and unshare for the workers' private /tmp (.ci/ray_tests.sh runs it)")
+    root = Path(tempfile.mkdtemp(prefix="sg-ray3-", dir="/tmp"))
+    token = secrets.token_hex(32)
+    port = free_port()
+    base = {**os.environ, "RAY_AUTH_MODE": "token", "RAY_AUTH_TOKEN": token}
+    base.pop("RAY_AUTH_TOKEN_PATH", None)
+    base.pop("RAY_ADDRESS", None)
+    head = subprocess.Popen([str(BIN / "ray"), "start", "--head", "--block", f"--port={port}",
+                             "--node-ip-address=127.0.0.1", "--include-dashboard=false", "--num-cpus=0",
+                             "--disable-usage-stats"], env={**base, "RAY_TMPDIR": str(root)},
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    workers: list[subprocess.Popen] = []
+    try:
+        wait_for_port(port, head, timeout=120)
+        for k in range(2):
+            script = (f"mount -t tmpfs -o size=2g tmpfs /tmp && mkdir -p /tmp/node{k} && "
+                      f"RAY_TMPDIR=/tmp/node{k} exec {BIN / 'ray'} start --address=127.0.0.1:{port} "
+                      "--node-ip-address=127.0.0.1 --num-cpus=1 --block --disable-usage-stats")
+            workers.append(subprocess.Popen(["unshare", "--mount", "sh", "-c", script], env=base,
+                                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                            start_new_session=True))
+        with pytest.MonkeyPatch.context() as mp:
+            mp.setenv("RAY_AUTH_MODE", "token")
+            mp.setenv("RAY_AUTH_TOKEN", token)
+            mp.delenv("RAY_AUTH_TOKEN_PATH", raising=False)
+            mp.setenv("RAY_TMPDIR", str(root))
+            wait_for_nodes(f"127.0.0.1:{port}", 3)
+            yield {"address": f"127.0.0.1:{port}", "workers": workers}
+    finally:
+        for proc in (*workers, head):
+            stop_cluster(proc, root)
+        shutil.rmtree(root, ignore_errors=True)
+
+
+def wait_for_nodes(address: str, count: int, timeout: float = 120) -> None:
+    code = ("import ray, time, sys\n"
+            f"ray.init(address={address!r}, log_to_driver=False)\n"
+            f"deadline = time.time() + {timeout}\n"
+            f"while sum(n['Alive'] for n in ray.nodes()) < {count} and time.time() < deadline:\n"
+            "    time.sleep(0.5)\n"
+            f"sys.exit(sum(n['Alive'] for n in ray.nodes()) < {count})\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=timeout + 60)
+    assert done.returncode == 0, f"the worker nodes never joined: {done.stderr[-2000:]}"
+
+
+def three_node_sweep(tmp_path: Path) -> Path:
+    sweep = read_config("test_tiny_lr", "sweeps", "sweep", "sweep")
+    sweep.update(parameters={"ppo.learning_rate": [1e-3, 3e-4]}, seeds=2, max_failures=3,
+                 overrides={**sweep["overrides"], "total_timesteps": 16_000}, evaluation={"episodes": 4})
+    return write_yaml(tmp_path / "sweep.yaml", sweep)
+
+
+def test_a_sweep_with_storage_private_to_each_node_is_refused_before_any_trial(three_nodes: dict[str, Any],
+                                                                               tmp_path: Path) -> None:
+    out = tmp_path / "sweep"  # on the driver's disk only: the workers cannot write there
+    done = run("slosh-gym", "sweep", str(three_node_sweep(tmp_path)), "--output", str(out),
+               "--address", three_nodes["address"], timeout=300)
+    assert done.returncode == 2, done.stdout[-2000:] + done.stderr[-3000:]
+    last = done.stderr.strip().splitlines()[-1]  # one line, no traceback
+    assert last.startswith("slosh-gym sweep: error: --storage ") and "not storage the whole cluster shares" in last
+    assert last.count("(") >= 2 and "Traceback" not in done.stderr  # both workers named: host (node id)
+    assert not out.exists()  # refused before anything was written
+
+
+def test_a_sweep_on_three_nodes_with_shared_storage_survives_losing_a_worker(three_nodes: dict[str, Any],
+                                                                             tmp_path: Path) -> None:
+    storage = REPO / ".ray-test-storage" / tmp_path.name  # on the disk every node shares, as a mount would be
+    out = tmp_path / "sweep"
+    try:
+        proc = subprocess.Popen([str(BIN / "slosh-gym"), "sweep", str(three_node_sweep(tmp_path)), "--output",
+                                 str(out), "--address", three_nodes["address"], "--storage", str(storage)],
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        try:
+            time.sleep(25.0)  # both workers inside their first trial's training
+            assert proc.poll() is None, proc.stdout.read()[-4000:] if proc.stdout else ""
+            stop_cluster(three_nodes["workers"][0], Path("/nonexistent"))  # a worker node dies
+            log, _ = proc.communicate(timeout=900)
+        finally:
+            proc.kill()
+        assert proc.returncode == 0, log[-5000:]
+        rows = (out / "results.csv").read_text().splitlines()
+        assert [r.split(",")[:2] for r in rows[1:]] == [["c000", "0"], ["c000", "1"], ["c001", "0"], ["c001", "1"]]
+        for r in rows[1:]:
+            run_folder = Path(r.rsplit(",", 1)[1])
+            assert run_folder.is_relative_to(storage / "tune")  # kept by the shared storage, not a worker's disk
+            assert (run_folder / "final" / "model.zip").is_file()
+            assert json.loads((run_folder / "result.json").read_text())["metrics"]["episodes"] == 4
+        assert json.loads((out / "summary.json").read_text())["c001"]["seeds"] == [0, 1]
+    finally:
+        shutil.rmtree(storage, ignore_errors=True)
