@@ -1,10 +1,20 @@
 # A Ray cluster of on-premises machines for 'slosh-gym sweep' and 'slosh-gym train' (engine rllib),
 # for Ray's cluster launcher (docs/scaling.md):
-#   ray up docs/ray-cluster.yaml        # install slosh-gym[ray] on every node, start Ray
-#   ray exec docs/ray-cluster.yaml "~/venv/bin/slosh-gym sweep test_tiny_lr --address auto --output /shared/runs/sweep_tiny_lr"
+#   ray up docs/ray-cluster.yaml        # prerequisites, slosh-gym[ray] on every node, the shared mount, Ray
+#   ray exec --tmux docs/ray-cluster.yaml "~/venv/bin/slosh-gym sweep test_tiny_lr --address auto \
+#       --output ~/runs/sweep_tiny_lr --storage /shared/sweeps/sweep_tiny_lr"
+#   ray attach --tmux docs/ray-cluster.yaml    # watch it; the sweep goes on when you detach or log out
 #   ray down docs/ray-cluster.yaml
-# Replace the addresses, the SSH user and key with yours. Every node must see /shared (e.g. an
-# NFS mount): each trial writes its run folder there, on whichever node runs it.
+# Replace the upper-case placeholders with yours: the node addresses, the SSH user and key, the NFS
+# export every node mounts at /shared, and TORCH_CPU_INDEX_URL, the CPU wheel index of PyTorch's own
+# package index (PyPI's Linux torch is the multi-GB CUDA build). The storage: every trial trains on
+# its node's disk and hands its run folder to Tune, which copies it into --storage; so --storage must
+# be reachable from every node: this NFS mount, or cloud storage instead (--storage
+# s3://bucket/sweeps/name, with the bucket's credentials on every node; then the mount lines can
+# go). The sweep checks it before any trial starts, and that every node runs the same slosh-gym.
+# Token authentication (Ray's default since 2.61): generate one token on the launching machine
+# (ray get-auth-token --generate) and give every node the same one, e.g. as ~/.ray/auth_token
+# through file_mounts below.
 cluster_name: slosh-gym
 provider:
   type: local
@@ -16,13 +26,19 @@ auth:
 max_workers: 3
 upscaling_speed: 1.0
 idle_timeout_minutes: 5
-# the repository as it is on the launching machine, copied to every node
+# the repository as it is on the launching machine, and the cluster's auth token, copied to every node
 file_mounts:
   ~/slosh-gym: .
-rsync_exclude: [".venv*", "runs", "**/__pycache__"]
+  ~/.ray/auth_token: ~/.ray/auth_token
+rsync_exclude: [".venv*", "runs", "outputs", "**/__pycache__"]
+# once per node: Python's venv module (Debian and Ubuntu ship it apart), tmux for 'ray exec --tmux',
+# the NFS client and the shared mount
+initialization_commands:
+  - sudo apt-get update -q && sudo apt-get install -y -q python3-venv tmux nfs-common
+  - sudo mkdir -p /shared && (mountpoint -q /shared || sudo mount -t nfs NFS_SERVER:/EXPORT /shared)
 setup_commands:
   - test -x ~/venv/bin/python || python3 -m venv ~/venv
-  - ~/venv/bin/pip install --quiet "torch==2.13.0"
+  - ~/venv/bin/pip install --quiet "torch==2.13.0" --index-url TORCH_CPU_INDEX_URL
   - ~/venv/bin/pip install --quiet -e "$HOME/slosh-gym[ray]"
 head_start_ray_commands:
   - ~/venv/bin/ray stop

@@ -347,3 +347,14 @@ def test_a_sweep_on_three_nodes_with_shared_storage_survives_losing_a_worker(thr
         assert json.loads((out / "summary.json").read_text())["c001"]["seeds"] == [0, 1]
     finally:
         shutil.rmtree(storage, ignore_errors=True)
+
+
+def test_the_cluster_launcher_config_passes_rays_own_check() -> None:
+    from ray.autoscaler._private.util import prepare_config, validate_config
+
+    config = yaml.safe_load((REPO / "docs" / "ray-cluster.yaml").read_text())
+    validate_config(prepare_config(config))  # Ray's schema, after the launcher fills in its defaults
+    setup = " ".join(config["initialization_commands"] + config["setup_commands"])
+    assert "python3-venv" in setup and "mount -t nfs" in setup  # the venv module and the shared storage
+    assert '"torch==2.13.0" --index-url TORCH_CPU_INDEX_URL' in setup  # the CPU build, not PyPI's CUDA one
+    assert "~/.ray/auth_token" in config["file_mounts"]  # one token for every node
