@@ -13,6 +13,7 @@ import json
 import sys
 from typing import Any
 
+
 def policy_help() -> str:
     """The POLICY argument's help, listing what the package ships."""
     from agents.baselines import BASELINES

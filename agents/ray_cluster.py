@@ -18,7 +18,6 @@ import socket
 from typing import Any
 
 
-
 def address_file() -> str:
     """Where ``ray start --head`` leaves its GCS address (Ray's own convention)."""
     tmp = os.environ.get("RAY_TMPDIR") or os.environ.get("TMPDIR") or "/tmp"

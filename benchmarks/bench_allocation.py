@@ -38,43 +38,46 @@ def best_per_call(fn: Callable[[int], object], calls: int, repeats: int) -> floa
     return best
 
 
+def measure(preset: str, env_id: str, calls: int, repeats: int) -> tuple[float, float, float]:
+    """(allocate, HiGHS, env.step) seconds per call for one preset."""
+    from scipy.optimize import linprog
+
+    cfg = load_spacecraft_config(preset)
+    rcs = [t for t in cfg.thrusters if t.name.startswith("rcs_")]
+    r_C = Spacecraft(cfg).mass_properties()["r_CB_B"]
+    B, cost = rcs_torque_matrix(rcs, r_C), propellant_rates(rcs)
+    reach = torque_envelope(rcs, r_C).min(axis=1)
+    rng = np.random.default_rng(0)
+    commands = rng.uniform(-1.0, 1.0, (calls, 3)) * reach * rng.choice([0.5, 1.5], (calls, 1), p=[2 / 3, 1 / 3])
+    n = len(rcs)
+
+    def highs(i: int) -> None:
+        L = commands[i]
+        s = linprog(np.r_[np.zeros(n), -1.0], A_eq=np.c_[B, -L], b_eq=np.zeros(3),
+                    bounds=[(0, 1)] * (n + 1), method="highs").x[n]
+        linprog(cost, A_eq=B, b_eq=s * L, bounds=[(0, 1)] * n, method="highs")
+
+    env = gym.make(env_id)
+    env.reset(seed=0)
+    zero = np.zeros(env.action_space.shape, dtype=np.float32)
+
+    def step(i: int) -> None:
+        if env.step(zero)[2:4] != (False, False):
+            env.reset(seed=i)
+
+    return (best_per_call(lambda i: allocate(B, commands[i], cost), calls, repeats),
+            best_per_call(highs, max(calls // 10, 1), repeats), best_per_call(step, calls, repeats))
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--calls", type=int, default=5000)
     p.add_argument("--repeats", type=int, default=5)
     args = p.parse_args()
-    from scipy.optimize import linprog
-
     print("| preset | allocate [us] | HiGHS [us] | env.step [us] | allocate / env.step | HiGHS / allocate |")
     print("|---|---|---|---|---|---|")
     for preset, env_id in CASES.items():
-        cfg = load_spacecraft_config(preset)
-        rcs = [t for t in cfg.thrusters if t.name.startswith("rcs_")]
-        r_C = Spacecraft(cfg).mass_properties()["r_CB_B"]
-        B, cost = rcs_torque_matrix(rcs, r_C), propellant_rates(rcs)
-        reach = torque_envelope(rcs, r_C).min(axis=1)
-        rng = np.random.default_rng(0)
-        commands = rng.uniform(-1.0, 1.0, (args.calls, 3)) * reach * rng.choice([0.5, 1.5], (args.calls, 1),
-                                                                               p=[2 / 3, 1 / 3])
-        n = len(rcs)
-
-        def highs(i: int) -> None:
-            L = commands[i]
-            s = linprog(np.r_[np.zeros(n), -1.0], A_eq=np.c_[B, -L], b_eq=np.zeros(3),
-                        bounds=[(0, 1)] * (n + 1), method="highs").x[n]
-            linprog(cost, A_eq=B, b_eq=s * L, bounds=[(0, 1)] * n, method="highs")
-
-        env = gym.make(env_id)
-        env.reset(seed=0)
-        zero = np.zeros(env.action_space.shape, dtype=np.float32)
-
-        def step(i: int) -> None:
-            if env.step(zero)[2:4] != (False, False):
-                env.reset(seed=i)
-
-        t_alloc = best_per_call(lambda i: allocate(B, commands[i], cost), args.calls, args.repeats)
-        t_highs = best_per_call(highs, max(args.calls // 10, 1), args.repeats)
-        t_step = best_per_call(step, args.calls, args.repeats)
+        t_alloc, t_highs, t_step = measure(preset, env_id, args.calls, args.repeats)
         print(f"| {preset} | {t_alloc * 1e6:.1f} | {t_highs * 1e6:.0f} | {t_step * 1e6:.1f} ({env_id}) | "
               f"{t_alloc / t_step:.2f} | {t_highs / t_alloc:.0f} |")
 

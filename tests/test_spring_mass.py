@@ -106,9 +106,9 @@ def test_a_step_beyond_the_spring_modes_stability_is_refused_before_it_runs() ->
     sc = Spacecraft(drained_spring_case("fixed"))
     x0 = sc.x.copy()
     limit = 2.78 / math.sqrt(400.0 / 0.2)
-    with pytest.raises(ValueError, match=r"spring_masses\[0\] 'spring_a': its mode \(\|lambda\| = 44\.72 rad/s at 0\.2 kg"
-                                         rf" of slosh mass\) needs an RK4 step below {limit:.4g} s \(dt=0\.1\).*"
-                                         "stiffness_scaling: mass"):
+    with pytest.raises(ValueError, match=r"spring_masses\[0\] 'spring_a': its mode \(\|lambda\| = 44\.72 rad/s at "
+                                         rf"0\.2 kg of slosh mass\) needs an RK4 step below {limit:.4g} s "
+                                         r"\(dt=0\.1\).*stiffness_scaling: mass"):
         sc.step(0.1, 10)
     np.testing.assert_array_equal(sc.x, x0)
     sc.step(0.05, 10)  # inside the limit: runs

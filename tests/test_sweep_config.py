@@ -113,3 +113,24 @@ def test_a_sweep_without_fields_trains_the_base_with_every_seed(tmp_path: Path) 
     trials = trial_configs(load_sweep("pointing_ppo_5seeds"), tmp_path / "out")
     assert [t["seed"] for t in trials] == [0, 1, 2, 3, 4] and {t["config_id"] for t in trials} == {"c000"}
     assert trials[0]["fields"] == {} and trials[0]["run_config"]["total_timesteps"] == 2_000_000
+
+
+def test_address_auto_reads_the_address_file_where_ray_writes_it(tmp_path: Path,
+                                                                 monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("RAY_ADDRESS", raising=False)
+    monkeypatch.setenv("RAY_TMPDIR", str(tmp_path))
+    with pytest.raises(ValueError, match=rf"--address auto: no Ray cluster started on this machine \(no "
+                                         rf"{tmp_path}/ray/ray_current_cluster;"):
+        resolve_address("auto")
+    with socket.socket() as listener:  # something that answers, as a head node's GCS would
+        listener.bind(("127.0.0.1", 0))
+        listener.listen()
+        (tmp_path / "ray").mkdir()
+        (tmp_path / "ray" / "ray_current_cluster").write_text(f"127.0.0.1:{listener.getsockname()[1]}\n")
+        assert resolve_address("auto") == f"127.0.0.1:{listener.getsockname()[1]}"
+
+
+def test_address_auto_names_a_url_in_ray_address(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("RAY_ADDRESS", "http://127.0.0.1:8265")
+    with pytest.raises(ValueError, match=r"RAY_ADDRESS='http://127.0.0.1:8265' is a URL .* HOST:PORT"):
+        resolve_address("auto")
