@@ -28,7 +28,7 @@ from agents.policies import load_policy
 BEST = {
     "SloshGym/ThrustSteering-v0": ("baseline:mrp_pd_ff", "baseline:mrp_pd_ff@steering_rigid"),
     "SloshGym/PitchProgram-v0": ("baseline:mrp_pd_ff@pitch_slosh", "baseline:mrp_pd_ff@pitch_rigid"),
-    "SloshGym/Burn-v0": ("baseline:mrp_pd_ff_zv@burn_slosh", "baseline:mrp_pd_ff@burn_rigid"),
+    "SloshGym/Burn-v0": ("baseline:mrp_pd_ff@burn_slosh", "baseline:mrp_pd_ff@burn_rigid"),
     "SloshGym/Pointing-v0": ("baseline:eigenaxis_slew", "baseline:eigenaxis_slew@pointing_rigid"),
 }
 

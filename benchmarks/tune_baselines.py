@@ -57,7 +57,7 @@ TASKS: dict[str, dict[str, Any]] = {
     "burn": {
         "env_id": "SloshGym/Burn-v0", "kwargs": {},
         "baselines": {"mrp_pd_ff": {}, "mrp_pd_ff_zv": {"shaper_frequency_scale": (1.0,)}},
-        "bandwidth": (0.6, 1.2, 1.6, 2.0, 2.5, 3.0), "damping": (0.8, 1.0),
+        "bandwidth": (0.6, 1.2, 1.6, 2.0, 2.5, 3.0, 4.0, 5.0), "damping": (0.8, 1.0),
         "torque_limit": (9.0, 18.0),  # geo_sat_2000kg's RCS: 18 N m per axis
         "fixed": {"thrusters": True, "gyroscopic": True},
     },

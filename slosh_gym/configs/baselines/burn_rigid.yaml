@@ -1,9 +1,10 @@
 # mrp_pd_ff gains for the rigid equivalent of SloshGym/Burn-v0 (slosh: false): the best of the gain
-# search on tuning seeds 0..39:
-#   python benchmarks/tune_baselines.py burn --rigid --seeds 40      (w_c = 0.6 rad/s, z = 1.0)
+# search on tuning seeds 0..39 (RCS allocation at full authority, 18 N m per axis):
+#   python benchmarks/tune_baselines.py burn --rigid --seeds 40      (w_c = 3.0 rad/s, z = 1.0, 18 N m)
+# delta-V direction error 0.038 deg on the tuning seeds (the earlier allocator's 9 N m: w_c = 0.6 rad/s)
 name: burn_rigid
-K: 1816.2
-P: 1513.5
+K: 45404.6
+P: 7567.4
 thruster_max_torque: 18.0
 gyroscopic: true
 thrusters: true
