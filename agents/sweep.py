@@ -310,13 +310,17 @@ def run_sweep(path: str | Path, resume: bool = False, address: str | None = None
     storage = str(out) if storage is None else str(storage) if "://" in str(storage) else str(Path(storage).resolve())
     filesystem, root = storage_location(storage)
     experiment = f"{storage.rstrip('/')}/tune" if "://" in storage else str(Path(storage) / "tune")
-    saved = tune.Tuner.can_restore(experiment)
+    from pyarrow import fs as pafs
+
+    try:  # Tune's experiment state: tuner.pkl alone (a driver that died before the first save) is none
+        names = [Path(i.path).name for i in filesystem.get_file_info(pafs.FileSelector(f"{root}/tune"))]
+    except FileNotFoundError:
+        names = None
+    saved = names is not None and any(n.startswith("experiment_state") for n in names)
     if saved and not resume:
         raise ValueError(f"{experiment}: holds a sweep already; continue it with --resume or choose another "
                          "--output/--storage")
-    from pyarrow import fs as pafs
-
-    unsaved = not saved and filesystem.get_file_info(f"{root}/tune").type != pafs.FileType.NotFound
+    unsaved = names is not None and not saved
     if resume and not saved and not unsaved:
         raise ValueError(f"--resume: {experiment} does not exist (no sweep to resume there)")
     connect(address)

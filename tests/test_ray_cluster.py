@@ -358,3 +358,19 @@ def test_the_cluster_launcher_config_passes_rays_own_check() -> None:
     assert "python3-venv" in setup and "mount -t nfs" in setup  # the venv module and the shared storage
     assert '"torch==2.13.0" --index-url TORCH_CPU_INDEX_URL' in setup  # the CPU build, not PyPI's CUDA one
     assert "~/.ray/auth_token" in config["file_mounts"]  # one token for every node
+
+
+def test_a_sweep_whose_driver_died_before_tune_saved_its_state_resumes_afresh(cluster: str, tmp_path: Path) -> None:
+    sweep = read_config("test_tiny_lr", "sweeps", "sweep", "sweep")
+    sweep.update(parameters={"ppo.learning_rate": [1e-3]}, seeds=1,
+                 overrides={**sweep["overrides"], "total_timesteps": 2048}, evaluation={"episodes": 2})
+    path = write_yaml(tmp_path / "sweep.yaml", sweep)
+    out = tmp_path / "sweep"
+    (out / "tune").mkdir(parents=True)
+    (out / "tune" / "tuner.pkl").write_bytes(b"cut off")  # all a driver killed that early leaves
+    done = run("slosh-gym", "sweep", str(path), "--output", str(out), "--address", cluster, "--resume")
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+    assert "Tune never saved this sweep's state" in done.stdout
+    assert len((out / "results.csv").read_text().splitlines()) == 1 + 1
+    again = run("slosh-gym", "sweep", str(path), "--output", str(out), "--address", cluster)  # now it has a state
+    assert again.returncode == 2 and "holds a sweep already; continue it with --resume" in again.stderr
