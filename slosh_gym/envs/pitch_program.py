@@ -53,9 +53,9 @@ class PitchProgramEnv(SloshEnv):
     sloshing vehicle (`mrp_pd_ff@pitch_slosh`: MRP-PD + engine, rate and angular-acceleration
     feed-forward, w_c = 0.85 rad/s; input shaping lags the ramps) against the best for its rigid
     equivalent (`mrp_pd_ff@pitch_rigid`, w_c = 1.0 rad/s), both from a gain search that keeps only
-    loops ending every burn settled: programme RMS error x1.21 [1.21, 1.22] (0.1345 / 0.1110
-    deg), peak x1.11 [1.11, 1.12], final error x2.94 [2.62, 3.29]; the same baseline on both:
-    x0.95 [0.95, 0.95], x0.96 [0.96, 0.97], x2.00 [1.77, 2.25]. While the programme runs, the
+    loops ending every burn settled, at the RCS's full 140 N m: programme RMS error x1.18
+    [1.17, 1.18] (0.0961 / 0.0817 deg), peak x1.07 [1.06, 1.08], final error x9.79 [8.79,
+    10.90]; the same baseline on both: x0.92 [0.92, 0.93], x0.93 [0.92, 0.93], x6.69 [6.03, 7.42]. While the programme runs, the
     error of both vehicles is mostly the lag after each change of the commanded rate, which the
     RCS torque bounds; slosh costs bandwidth (a stiffer loop swings the slosh mass and does not
     settle), and what it leaves shows at the end of the hold.

@@ -32,11 +32,12 @@ class ThrustSteeringEnv(SloshEnv):
     CoM, so its swing pushes the thrust axis around; every slew excites it.
 
     Measured with the strongest classical baselines (`python benchmarks/slosh_vs_rigid.py`,
-    100 held-out seeds, paired 95 % CI, settling to 0.1 deg): the best baseline for the
-    sloshing vehicle (`mrp_pd_ff`, MRP-PD + engine feed-forward; input shaping settles later)
-    against the best for its rigid equivalent: per-manoeuvre residual error x5.78 [5.26, 6.36],
-    per-manoeuvre settling time x1.12 [1.09, 1.15]; the same baseline on both: x4.38 [3.99,
-    4.82] and x0.95 [0.95, 0.96].
+    100 held-out seeds, paired 95 % CI, settling to 0.1 deg; full-authority RCS allocation):
+    the best baseline for the sloshing vehicle (`mrp_pd_ff`, MRP-PD + engine feed-forward;
+    input shaping settles later) on both vehicles leaves x3.94 [3.56, 4.34] the residual error
+    per manoeuvre with slosh, settling x0.94 [0.93, 0.95]; against the best for the rigid
+    equivalent (tuned for settling, which it does x1.11 [1.08, 1.15] faster on 1.9x the
+    propellant, less precisely): residual x0.79 [0.68, 0.91].
 
     ## Dynamics
 
