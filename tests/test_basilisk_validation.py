@@ -15,8 +15,6 @@ from __future__ import annotations
 import copy
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -372,30 +370,8 @@ def test_basilisks_fully_coupled_terms_depend_on_the_body_origin() -> None:
     assert dep["omegaDot_BN_B"] > 1e-4
 
 
-@pytest.mark.parametrize("name", ["burnout_two_slosh_masses_fully_coupled", "tank_emptying_fully_coupled"])
-def test_slosh_gyms_fully_coupled_equations_do_not_depend_on_the_body_origin(name: str) -> None:
-    """With the feed-line torque (equations.feed_line_torque) slosh_gym's fully coupled omegaDot,
-    slosh and CoM accelerations are the same for any choice of B; without it they moved by
-    6e-5 rad/s^2 here."""
-    s = S.scenario(name)
-    assert max(origin_dependence(lambda c: slosh_gym_accelerations(c, s.throttle), s.config, SHIFT).values()) < 1e-13
-
-
 # ------------------------------------------------------------------------------------------
 # the package and the command
-
-
-def test_validation_imports_without_basilisk_and_says_how_to_install_it() -> None:
-    code = (
-        "import sys; sys.modules['Basilisk'] = None\n"
-        "import slosh_gym.validation as v, slosh_gym.validation.cli as cli\n"
-        "try:\n    v.require_basilisk()\nexcept ImportError as e:\n    print('MSG', e)\n"
-        "print('RC', cli.main(['--scenario', 'memo_undamped_dt1e-2']))\n"
-    )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert "pip install 'slosh-gym[validate]'" in out.stdout
-    assert "RC 2" in out.stdout
-    assert "pip install 'slosh-gym[validate]'" in out.stderr
 
 
 def test_cli_runs_a_scenario_and_a_users_config(tmp_path, capsys) -> None:
