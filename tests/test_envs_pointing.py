@@ -279,3 +279,28 @@ def test_the_default_timing_keeps_an_episode_conservative() -> None:
         env.step(np.zeros(3))
     for key, drift in relative_drift(before, conserved(env)).items():
         assert drift <= 1e-9, f"{key} drifted {drift:.2e}"
+
+
+@pytest.mark.parametrize(("error_deg", "score"), [
+    # Pointing-v1's documented term, 1 x ln(pi / max(angle, 0.01 deg)) / ln(pi / 0.01 deg), worked out
+    (1.0, math.log(180.0) / math.log(18_000.0)),  # 0.5300
+    (0.1, math.log(1_800.0) / math.log(18_000.0)),  # 0.7650
+    (0.01, 1.0),
+    (0.001, 1.0),  # below the floor: no more to earn
+])
+def test_pointing_v1_precision_term_at_known_errors(error_deg: float, score: float) -> None:
+    """The env's precision reward at attitude errors set exactly, against the values the task's
+    documented weight and 0.01 deg floor give: a floor or weight off in the kernel fails."""
+    from slosh_gym.envs import kernels as K
+
+    env = gym.make("SloshGym/Pointing-v1", initial=STILL, randomization=NO_RANDOMIZATION).unwrapped
+    env.reset(seed=4)
+    half = math.radians(error_deg) / 2.0
+    axis = np.array([0.6, -0.8, 0.0])
+    q_br = (math.cos(half), *(math.sin(half) * axis))
+    sc = env.spacecraft
+    sc.x[L.X_SIGMA_BN:L.X_SIGMA_BN + 3] = K.quat_to_mrp(K.quat_mul(tuple(env._ep[0]["q_RN"]), q_br))
+    env._evaluate()
+    out = env._out[0]
+    assert out["attitude_error_deg"] == pytest.approx(error_deg, rel=1e-9)
+    assert out["reward_precision"] == pytest.approx(score, rel=1e-9)
