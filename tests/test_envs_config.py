@@ -116,7 +116,7 @@ def test_randomisation_draws_every_quantity_within_its_range() -> None:
                                      "torque_scale": [0.9, 1.1], "thrust_scale": [0.95, 1.05]})
     sc, model = env.spacecraft, env.model
     nominal = copy.deepcopy(model.p0)
-    fills, lengths, torques, coms = [], [], [], []
+    fills, lengths, torques, coms, dampings, thrusts = [], [], [], [], [], []
     for seed in range(40):
         env.reset(seed=seed)
         fills.append(sc.propellant_masses() / [t.capacity for t in sc.config.tanks])
@@ -124,15 +124,31 @@ def test_randomisation_draws_every_quantity_within_its_range() -> None:
         torques.append(env._ep[0]["torque_max"] / env.task.max_torque)
         coms.append(sc.p[L.P_HUB_R_BCB:L.P_HUB_R_BCB + 3] - nominal[L.P_HUB_R_BCB:L.P_HUB_R_BCB + 3])
         diagonal = model.randomizer.i_damp[:, ::4]  # isotropic damping: compare the diagonal
-        damping = sc.p[diagonal] / nominal[diagonal]
-        assert np.all((damping >= 0.5) & (damping <= 2.0))
-        thrust = sc.p[model.randomizer.i_fmax] / nominal[model.randomizer.i_fmax]
-        assert np.all((thrust >= 0.95) & (thrust <= 1.05))
+        dampings.append((sc.p[diagonal] / nominal[diagonal]).ravel())
+        thrusts.append(sc.p[model.randomizer.i_fmax] / nominal[model.randomizer.i_fmax])
         assert np.all(sc.tank_masses() > 0.0)
-    for values, lo, hi in ((fills, 0.4, 0.6), (lengths, 0.8, 1.2), (torques, 0.9, 1.1), (coms, -0.01, 0.01)):
+    for values, lo, hi in ((fills, 0.4, 0.6), (lengths, 0.8, 1.2), (torques, 0.9, 1.1), (coms, -0.01, 0.01),
+                           (dampings, 0.5, 2.0), (thrusts, 0.95, 1.05)):
         values = np.array(values)
         assert values.min() >= lo - 1e-12 and values.max() <= hi + 1e-12
         assert values.std(axis=0).min() > 0.1 * (hi - lo) / np.sqrt(12.0)  # every component varies
+
+
+def test_the_drawn_thrust_scale_reaches_the_propellant_flow() -> None:
+    """One control period of every RCS thruster at full throttle burns F_max,k s_k / (Isp_k g0) dt
+    of propellant with each thruster's drawn scale s_k: the draw is what the dynamics fly."""
+    env = PointingEnv(action_mode="thrusters", thruster_action="positive",
+                      randomization={**NO_RANDOMIZATION, "thrust_scale": [0.8, 1.2]})
+    sc, model = env.spacecraft, env.model
+    rcs = [model.spacecraft_config.thrusters[k] for k in model.agent_thr]
+    for seed in (1, 2):
+        env.reset(seed=seed)
+        scale = sc.p[model.randomizer.i_fmax] / model.p0[model.randomizer.i_fmax]
+        before = sc.propellant_masses().sum()
+        env.step(np.ones(len(rcs), dtype=np.float32))
+        expected = sum(t.max_thrust * s / (t.isp * 9.80665) for t, s in zip(rcs, scale[model.agent_thr], strict=True))
+        assert before - sc.propellant_masses().sum() == pytest.approx(expected * env.task.control_period, rel=1e-9)
+        assert np.ptp(scale) > 0.05
 
 
 def test_without_randomisation_a_reset_keeps_the_nominal_spacecraft() -> None:
