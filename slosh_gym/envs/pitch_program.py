@@ -55,10 +55,10 @@ class PitchProgramEnv(SloshEnv):
     equivalent (`mrp_pd_ff@pitch_rigid`, w_c = 1.0 rad/s), both from a gain search that keeps only
     loops ending every burn settled, at the RCS's full 140 N m: programme RMS error x1.18
     [1.17, 1.18] (0.0961 / 0.0817 deg), peak x1.07 [1.06, 1.08], final error x9.79 [8.79,
-    10.90]; the same baseline on both: x0.92 [0.92, 0.93], x0.93 [0.92, 0.93], x6.69 [6.03, 7.42]. While the programme runs, the
-    error of both vehicles is mostly the lag after each change of the commanded rate, which the
-    RCS torque bounds; slosh costs bandwidth (a stiffer loop swings the slosh mass and does not
-    settle), and what it leaves shows at the end of the hold.
+    10.90]; the same baseline on both: x0.92 [0.92, 0.93], x0.93 [0.92, 0.93], x6.69 [6.03, 7.42].
+    While the programme runs, the error of both vehicles is mostly the lag after each change of
+    the commanded rate, which the RCS torque bounds; slosh costs bandwidth (a stiffer loop swings
+    the slosh mass and does not settle), and what it leaves shows at the end of the hold.
 
     ## Dynamics
 
