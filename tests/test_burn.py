@@ -48,18 +48,25 @@ def test_fuel_used_is_exact_when_burnout_falls_inside_a_step() -> None:
     dt = 0.05  # burnout at 27.58 s is mid-step
     assert (m0 / MDOT / dt) % 1 > 0.1
     v_before = None
-    for _ in range(600):
+    for k in range(1, 601):
+        left = sc.propellant_masses()[0]
         sc.step(dt, 1, throttle=[1.0])
+        if left > 0.0:  # every full step burns mdot dt; the step of burnout exactly what was left
+            used = left - sc.propellant_masses()[0]
+            assert used == pytest.approx(min(MDOT * dt, left), rel=1e-12), k
+            assert m0 - sc.propellant_masses()[0] == pytest.approx(min(MDOT * k * dt, m0), rel=1e-12), k
         if sc.propellant_masses()[0] == 0.0 and v_before is None:
             v_before = sc.energy_momentum()["lin_mom_N"]
+            assert k == int(m0 / MDOT / dt) + 1  # the step that holds burnout (27.58 s: the 552nd)
     assert sc.tank_masses()[0] == 0.0 and np.all(sc.pendulum_states()[:2, 4] == 0.0)
     # no thrust once empty: the CoM momentum stays put
     np.testing.assert_allclose(sc.energy_momentum()["lin_mom_N"], v_before, rtol=1e-7)  # RK4 at coarse dt
 
 
 def test_fully_coupled_and_update_only_differ_by_the_depletion_terms(capsys) -> None:
-    """Both run; the fully coupled terms (jet damping, transport, moving CoM) change the
-    attitude measurably but not grossly. The size of the difference is printed."""
+    """Both run; the fully coupled terms (jet damping, transport, moving CoM) change the attitude
+    measurably but not grossly: by 2.189e-4 rad/s and 4.62e-3 m/s after 10 s (measured; 1 %
+    margin, so a sign or a factor in those terms fails). The size of the difference is printed."""
     results = {}
     for depletion in ("fully_coupled", "update_only"):
         sc = Spacecraft(burn_case("emptying", depletion))
@@ -69,8 +76,8 @@ def test_fully_coupled_and_update_only_differ_by_the_depletion_terms(capsys) -> 
     dv = np.abs(results["fully_coupled"][1] - results["update_only"][1]).max()
     with capsys.disabled():
         print(f"\n  fully coupled vs update-only after 10 s burn: |d omega| = {dw:.3e} rad/s, |d v| = {dv:.3e} m/s")
-    assert 1e-9 < dw < 0.05
-    assert dv > 0.0
+    assert dw == pytest.approx(2.1886e-4, rel=0.01)
+    assert dv == pytest.approx(4.6247e-3, rel=0.01)
 
 
 def test_thrust_accelerates_the_centre_of_mass_by_f_over_m() -> None:
