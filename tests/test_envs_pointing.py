@@ -167,14 +167,31 @@ def test_non_finite_actions_raise_and_never_enter_the_state(bad: list[float]) ->
 # ---- reward ----------------------------------------------------------------------------------
 
 
-def test_reward_terms_are_reported_and_sum_to_the_reward() -> None:
-    env = PointingEnv(action_mode="both", reward={"propellant_weight": 50.0})
+def test_each_reward_term_has_its_documented_value_and_they_sum_to_the_reward() -> None:
+    """Every term from the class docstring's formula, computed here from the action and the
+    step's info (v0: throttle (a + 1) / 2, no precision term), against the env's."""
+    env = PointingEnv(action_mode="both", reward={"propellant_weight": 50.0}, randomization=NO_RANDOMIZATION)
+    r, period = env.task.reward, env.task.control_period
+    rcs = [env.model.spacecraft_config.thrusters[k] for k in env.model.agent_thr]
+    flow = np.array([t.max_thrust / (t.isp * 9.80665) for t in rcs])  # [kg/s] at full throttle
     env.reset(seed=5)
-    for a in np.random.default_rng(0).uniform(-1.0, 1.0, (30, 15)):
+    for a in np.random.default_rng(0).uniform(-1.2, 1.2, (30, 15)):
         _, reward, _, _, info = env.step(a)
-        terms = [v for k, v in info.items() if k.startswith("reward_")]
-        assert len(terms) == 7 and reward == pytest.approx(sum(terms), abs=1e-12)
-    assert info["reward_propellant"] < 0.0 and info["reward_effort"] < 0.0 and info["propellant_used_kg"] > 0.0
+        a = np.clip(a, -1.0, 1.0)
+        throttle = (a[3:] + 1.0) / 2.0
+        angle, rate = math.radians(info["attitude_error_deg"]), math.radians(info["rate_deg_s"])
+        expected = {
+            "reward_attitude": r.attitude_weight * (1.0 - angle / math.pi),
+            "reward_rate": -r.rate_weight * (rate / math.radians(env.task.max_rate_deg_s)) ** 2,
+            "reward_effort": -r.effort_weight * (np.sum(a[:3] ** 2) + np.sum(throttle ** 2)) / 15.0,
+            "reward_propellant": -50.0 * float(throttle @ flow) * period,
+            "reward_precision": 0.0,
+            "reward_bonus": r.bonus if info["attitude_error_deg"] < r.tolerance_deg else 0.0,
+            "reward_termination": 0.0,
+        }
+        assert {k: v for k, v in info.items() if k.startswith("reward_")} == pytest.approx(expected, rel=1e-9,
+                                                                                           abs=1e-15)
+        assert reward == pytest.approx(sum(expected.values()), rel=1e-12)
 
 
 def test_a_perfect_hold_scores_higher_than_a_drift_and_the_bonus_needs_the_tolerance() -> None:
