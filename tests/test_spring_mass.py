@@ -26,7 +26,8 @@ def test_undamped_spring_masses_conserve_energy_and_momentum() -> None:
     worst, sc = run_drift(cfg, 1e-3, 10.0, record=10)
     for key in QUANTITIES:
         assert worst[key] <= 1e-11, f"{key} drifted {worst[key]:.2e}"
-    assert sc.spring_mass_states()[0, 0] != 0.05
+    # the springs moved (not a trivial rest): rho 0.05 -> -0.0171 m and 0.05 -> 0.1248 m (measured)
+    np.testing.assert_allclose(sc.spring_mass_states()[:, 0], [-0.017108, 0.124759], atol=1e-5)
 
 
 def test_free_mode_has_the_two_body_frequency() -> None:
@@ -43,12 +44,20 @@ def test_free_mode_has_the_two_body_frequency() -> None:
     np.testing.assert_allclose(sc.omega_BN_B, 0.0, atol=1e-15)
 
 
-def test_damping_takes_energy_and_keeps_angular_momentum() -> None:
+def test_damping_takes_the_dampers_work_and_keeps_angular_momentum() -> None:
+    """Energy lost over 5 s equals the damper's work, the integral of c rhoDot^2 (trapezoid rule
+    on the 1 ms steps: 7e-7 relative measured, 1e-5 allowed), and angular momentum is kept."""
     sc = Spacecraft(memo_case(spring_masses=[spring("a", damping=20.0)]))
     e0 = sc.energy_momentum()
-    sc.step(1e-3, 5000)
-    assert relative_drift(e0, sc.energy_momentum())["rot_ang_mom_C_N"] <= 1e-11
-    assert sc.energy_momentum()["rot_energy"] < e0["rot_energy"]
+    work, rate = 0.0, sc.spring_mass_states()[0, 1]
+    for _ in range(5000):
+        sc.step(1e-3, 1)
+        work += 20.0 * 0.5 * (rate ** 2 + sc.spring_mass_states()[0, 1] ** 2) * 1e-3
+        rate = sc.spring_mass_states()[0, 1]
+    e1 = sc.energy_momentum()
+    assert relative_drift(e0, e1)["rot_ang_mom_C_N"] <= 1e-11
+    lost = (e0["rot_energy"] + e0["orb_energy"]) - (e1["rot_energy"] + e1["orb_energy"])
+    assert lost == pytest.approx(work, rel=1e-5) and work > 0.6  # 0.645 J
 
 
 def test_spring_masses_deplete_with_their_tank_in_proportion() -> None:
@@ -73,12 +82,20 @@ def test_burnout_empties_tank_and_spring_masses_and_rests_them() -> None:
     assert np.all(np.isfinite(sc.x))
 
 
-def test_pendulum_and_spring_models_of_one_tank_side_by_side() -> None:
-    """Both slosh models may share one tank; its propellant counts both."""
+def test_pendulum_and_spring_models_of_one_tank_burn_side_by_side() -> None:
+    """Both slosh models may share one tank: its propellant counts both, and a burn drains the
+    pendulum and the spring masses in proportion to their shares."""
     cfg = S.spring_tank_case()
     cfg["pendulums"] = [{"name": "pend", "tank": "main", "length": 0.2, "mass": 5.0, "d": S.TANK_CENTRE}]
     sc = Spacecraft(cfg)
-    assert sc.propellant_masses()[0] == pytest.approx(25.0 + 12.0 + 8.0 + 5.0)
+    total0 = sc.propellant_masses()[0]
+    assert total0 == pytest.approx(25.0 + 12.0 + 8.0 + 5.0)
+    sc.step(0.01, 300, throttle=[1.0])
+    left = sc.propellant_masses()[0] / total0
+    assert left == pytest.approx(1.0 - 3.0 * 1500.0 / (100.0 * 9.80665) / total0, rel=1e-12)
+    np.testing.assert_allclose(sc.spring_mass_states()[:, 2], [12.0 * left, 8.0 * left], rtol=1e-12)
+    assert sc.pendulum_states()[0, 4] == pytest.approx(5.0 * left, rel=1e-12)
+    assert np.all(np.isfinite(sc.x))
 
 
 @pytest.mark.parametrize("field,value,message", [
