@@ -80,14 +80,27 @@ def test_wheel_below_max_speed_overshoots_by_at_most_one_step() -> None:
 
 
 @pytest.mark.parametrize("friction", [{"viscous_friction": 1e-3}, {"coulomb_friction": 2e-3}])
-def test_friction_takes_energy_and_keeps_angular_momentum(friction: dict[str, float]) -> None:
+def test_friction_takes_its_work_and_keeps_angular_momentum(friction: dict[str, float]) -> None:
+    """Energy lost over 5 s equals the friction's work, the integral of c_v W^2 + c_c |W| over
+    the wheels (trapezoid rule on the 1 ms steps: 1.2e-10 and 3e-12 relative measured, 1e-8
+    allowed); angular momentum is kept; every wheel slows."""
     sc = Spacecraft(memo_with_wheels(**friction))
     e0 = sc.energy_momentum()
     speeds0 = np.abs(sc.wheel_speeds())
-    sc.step(1e-3, 5000)
-    drift = relative_drift(e0, sc.energy_momentum())
-    assert drift["rot_ang_mom_C_N"] <= 1e-11
-    assert sc.energy_momentum()["rot_energy"] < e0["rot_energy"]
+    c_v, c_c = friction.get("viscous_friction", 0.0), friction.get("coulomb_friction", 0.0)
+
+    def power(w: np.ndarray) -> float:
+        return float(np.sum(c_v * w ** 2 + c_c * np.abs(w)))
+
+    work, w = 0.0, sc.wheel_speeds().copy()
+    for _ in range(5000):
+        sc.step(1e-3, 1)
+        work += 0.5 * (power(w) + power(sc.wheel_speeds())) * 1e-3
+        w = sc.wheel_speeds().copy()
+    e1 = sc.energy_momentum()
+    assert relative_drift(e0, e1)["rot_ang_mom_C_N"] <= 1e-11
+    lost = (e0["rot_energy"] + e0["orb_energy"]) - (e1["rot_energy"] + e1["orb_energy"])
+    assert lost == pytest.approx(work, rel=1e-8) and work > 1.0
     assert np.all(np.abs(sc.wheel_speeds()) < speeds0)
 
 
