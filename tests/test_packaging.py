@@ -28,3 +28,6 @@ def test_the_module_id_form_registers_the_envs_in_a_process_that_never_imported_
     result = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=300,
                             env={**os.environ, "PYTHONPATH": str(ROOT)})
     assert result.returncode == 0, result.stderr
+    import gymnasium as gym
+
+    assert result.stdout.strip().splitlines()[-1] == str(gym.make("SloshGym/Burn-v0").observation_space.shape)
