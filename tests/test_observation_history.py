@@ -70,8 +70,17 @@ def test_policy_inputs_are_the_stack_vecframestack_trained_on() -> None:
 
 
 def test_the_periodic_evaluation_feeds_the_stack(run: Path) -> None:
+    """The evaluation during training scores best/ as the stacked policy flies: its recorded mean
+    return is what PPOPolicy (which rebuilds the stack) gets on the same seeds."""
+    from agents.rollout import run_episodes
+
     rows = (run / "evaluations.csv").read_text().splitlines()
-    assert len(rows) >= 3 and json.loads((run / "best" / "eval.json").read_text())["seeds"] == [900, 901]
+    recorded = json.loads((run / "best" / "eval.json").read_text())
+    assert len(rows) >= 3 and recorded["seeds"] == [900, 901]
+    policy = PPOPolicy.load(run / "best")
+    assert policy.observation_history == HISTORY
+    episodes, _ = run_episodes(policy, _tiny()["env_id"], [900, 901], _tiny()["env_kwargs"])
+    assert np.mean([m["return"] for m in episodes]) == pytest.approx(recorded["mean_return"], rel=1e-9)
 
 
 def test_normalisation_statistics_and_the_model_cover_the_stacked_vector(run: Path) -> None:
