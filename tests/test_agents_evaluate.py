@@ -76,10 +76,19 @@ def test_burn_metrics_include_delta_v(tmp_path):
     assert m["termination"] == "burn_complete"
 
 
-def test_rollout_command(tmp_path):
+def test_rollout_command_writes_the_episode_it_flew(tmp_path, capsys):
+    import numpy as np
+    from PIL import Image
+
     assert main_rollout(["baseline:mrp_pd", "--env-kwargs", '{"task": "pointing_easy"}', "--output",
                          str(tmp_path)]) == 0
-    assert (tmp_path / "mrp_pd_seed10000.png").exists() and (tmp_path / "mrp_pd_seed10000.npz").exists()
+    printed = capsys.readouterr().out
+    final = float(re.search(r"final error ([0-9.]+) deg", printed).group(1))
+    saved = np.load(tmp_path / "mrp_pd_seed10000.npz")
+    assert saved["attitude_error_deg"].shape == saved["rate_deg_s"].shape and saved["attitude_error_deg"].size > 100
+    assert saved["attitude_error_deg"][-1] == pytest.approx(final, abs=5e-4)  # the printed figure, rounded
+    image = np.asarray(Image.open(tmp_path / "mrp_pd_seed10000.png").convert("L"), dtype=float)
+    assert image.shape[0] > image.shape[1] > 400 and image.std() > 10.0  # five panels drawn, not a blank page
 
 
 @pytest.mark.parametrize("parser", [train_parser, evaluate_parser, rollout_parser])
