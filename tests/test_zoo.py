@@ -1,5 +1,6 @@
 """RL Baselines3 Zoo: the README recipe trains on the shipped hyperparameters (tiny budget)."""
 
+import importlib.util
 import subprocess
 import sys
 from pathlib import Path
@@ -17,7 +18,10 @@ def test_the_hyperparameters_cover_every_registered_env() -> None:
 
 
 def test_the_readme_recipe_trains_and_saves_a_model(tmp_path: Path) -> None:
-    pytest.importorskip("rl_zoo3", reason="rl_zoo3 is not installed (pip install rl_zoo3)")
+    # found, not imported: importing rl_zoo3 patches gymnasium's TimeLimit for the whole process
+    # (rl_zoo3.gym_patches), which changed the vector-env tests' reference infos when run after this
+    if importlib.util.find_spec("rl_zoo3") is None:
+        pytest.skip("rl_zoo3 is not installed (pip install rl_zoo3)")
     command = [sys.executable, "-m", "rl_zoo3.train", "--algo", "ppo", "--env", "SloshGym/Pointing-v0",
                "--gym-packages", "slosh_gym", "--conf-file", "agents.zoo", "-n", "256", "--seed", "0",
                "--log-folder", "logs", "--eval-freq", "-1", "--hyperparams", "n_envs:2", "n_steps:64",
