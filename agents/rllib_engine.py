@@ -59,6 +59,10 @@ def train_batch_size(cfg: dict[str, Any]) -> int:
     return int(cfg["ppo"]["n_steps"]) * int(cfg["num_envs"]) * max(1, int(cfg["rllib"]["num_env_runners"]))
 
 
+# how long the driver waits for an env runner's sample [s]: its first one compiles the numba kernels
+SAMPLE_TIMEOUT_S = 1800.0
+
+
 def ppo_config(cfg: dict[str, Any]) -> Any:
     """RLlib's ``PPOConfig`` for a run config (see the module docstring)."""
     from ray.rllib.algorithms.ppo import PPOConfig
@@ -78,7 +82,11 @@ def ppo_config(cfg: dict[str, Any]) -> Any:
             .environment(env=f"slosh_gym:{cfg['env_id']}", env_config=dict(cfg["env_kwargs"]))
             .env_runners(num_env_runners=int(rl["num_env_runners"]), num_envs_per_env_runner=int(cfg["num_envs"]),
                          gym_env_vectorize_mode="vector_entry_point", rollout_fragment_length=int(pp["n_steps"]),
-                         num_cpus_per_env_runner=1)
+                         num_cpus_per_env_runner=1,
+                         # an env runner's first sample compiles the numba kernels where no cache is
+                         # (a fresh machine or node: over a minute on 2 busy cores, RLlib's default
+                         # 60 s wait discards it and the run fails on a missing 'env_runners' result)
+                         sample_timeout_s=SAMPLE_TIMEOUT_S)
             .training(lr=lr, train_batch_size_per_learner=train_batch_size(cfg), use_kl_loss=False,
                       vf_clip_param=float("inf"), **{k: pp[f] for f, k in RLLIB_PPO_FIELDS.items()})
             .rl_module(model_config=model)

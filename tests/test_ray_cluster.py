@@ -47,8 +47,8 @@ RAY_ROOT: list[Path] = []  # the private Ray temp dir of the running cluster fix
 EPISODE_STEPS = 32
 
 
-def run(*args: str, timeout: float = 300) -> subprocess.CompletedProcess:
-    return subprocess.run([str(BIN / args[0]), *args[1:]], capture_output=True, text=True, timeout=timeout)
+def run(*args: str, timeout: float = 300, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([str(BIN / args[0]), *args[1:]], capture_output=True, text=True, timeout=timeout, env=env)
 
 
 def free_port() -> int:
@@ -278,27 +278,23 @@ def three_nodes() -> Iterator[dict[str, Any]]:
             workers.append(subprocess.Popen(["unshare", "--mount", "sh", "-c", script], env=base,
                                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                             start_new_session=True))
-        with pytest.MonkeyPatch.context() as mp:
-            mp.setenv("RAY_AUTH_MODE", "token")
-            mp.setenv("RAY_AUTH_TOKEN", token)
-            mp.delenv("RAY_AUTH_TOKEN_PATH", raising=False)
-            mp.setenv("RAY_TMPDIR", str(root))
-            wait_for_nodes(f"127.0.0.1:{port}", 3)
-            yield {"address": f"127.0.0.1:{port}", "workers": workers}
+        env = {**base, "RAY_TMPDIR": str(root)}  # for this cluster's clients only (the module's own has its token)
+        wait_for_nodes(f"127.0.0.1:{port}", 3, env)
+        yield {"address": f"127.0.0.1:{port}", "workers": workers, "env": env}
     finally:
         for proc in (*workers, head):
             stop_cluster(proc, root)
         shutil.rmtree(root, ignore_errors=True)
 
 
-def wait_for_nodes(address: str, count: int, timeout: float = 120) -> None:
+def wait_for_nodes(address: str, count: int, env: dict[str, str], timeout: float = 120) -> None:
     code = ("import ray, time, sys\n"
             f"ray.init(address={address!r}, log_to_driver=False)\n"
             f"deadline = time.time() + {timeout}\n"
             f"while sum(n['Alive'] for n in ray.nodes()) < {count} and time.time() < deadline:\n"
             "    time.sleep(0.5)\n"
             f"sys.exit(sum(n['Alive'] for n in ray.nodes()) < {count})\n")
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=timeout + 60)
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=timeout + 60, env=env)
     assert done.returncode == 0, f"the worker nodes never joined: {done.stderr[-2000:]}"
 
 
@@ -313,7 +309,7 @@ def test_a_sweep_with_storage_private_to_each_node_is_refused_before_any_trial(t
                                                                                tmp_path: Path) -> None:
     out = tmp_path / "sweep"  # on the driver's disk only: the workers cannot write there
     done = run("slosh-gym", "sweep", str(three_node_sweep(tmp_path)), "--output", str(out),
-               "--address", three_nodes["address"], timeout=300)
+               "--address", three_nodes["address"], timeout=300, env=three_nodes["env"])
     assert done.returncode == 2, done.stdout[-2000:] + done.stderr[-3000:]
     last = done.stderr.strip().splitlines()[-1]  # one line, no traceback
     assert last.startswith("slosh-gym sweep: error: --storage ") and "not storage the whole cluster shares" in last
@@ -328,7 +324,7 @@ def test_a_sweep_on_three_nodes_with_shared_storage_survives_losing_a_worker(thr
     try:
         proc = subprocess.Popen([str(BIN / "slosh-gym"), "sweep", str(three_node_sweep(tmp_path)), "--output",
                                  str(out), "--address", three_nodes["address"], "--storage", str(storage)],
-                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=three_nodes["env"])
         try:
             time.sleep(25.0)  # both workers inside their first trial's training
             assert proc.poll() is None, proc.stdout.read()[-4000:] if proc.stdout else ""
