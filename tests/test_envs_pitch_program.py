@@ -35,7 +35,8 @@ def test_passes_the_gymnasium_env_checker() -> None:
 
 
 def test_thrust_steering_episode_is_unchanged_by_the_ramps() -> None:
-    # recorded from the code before ramps existed (main at afbdabf), same machine build
+    # recorded from the code before ramps existed (main at afbdabf); compared at 1e-9 relative, which
+    # another machine's rounding (e.g. fused multiply-adds) stays inside over these 160 steps
     env = gym.make("SloshGym/ThrustSteering-v0")
     obs, _ = env.reset(seed=11)
     rng = np.random.default_rng(5)
@@ -43,9 +44,10 @@ def test_thrust_steering_episode_is_unchanged_by_the_ramps() -> None:
     for _ in range(160):  # through both 15 deg steps (steps 50 and 150)
         obs, reward, _, _, info = env.step(rng.uniform(-0.2, 1.0, 12).astype(np.float32))
         total += reward
-    assert total == -734.1519148516841
-    assert info["attitude_error_deg"] == 91.84032934938631
-    assert obs[:3].tolist() == [-0.9951679706573486, -0.09278681129217148, -0.03211428225040436]
+    assert total == pytest.approx(-734.1519148516841, rel=1e-9)
+    assert info["attitude_error_deg"] == pytest.approx(91.84032934938631, rel=1e-9)
+    np.testing.assert_allclose(obs[:3], [-0.9951679706573486, -0.09278681129217148, -0.03211428225040436],
+                               rtol=1e-6)  # float32 observations
     assert env.unwrapped.model.observation.names == ("commanded_direction", "rate", "fuel", "burn_remaining",
                                                     "previous_action")
 
