@@ -118,3 +118,16 @@ def mrp_of(dcm_bn: np.ndarray) -> np.ndarray:
 def rotation_about(axis: int, angle: float) -> np.ndarray:
     """[B'B] of B' turned by angle about b_axis (the DCM of that rotation)."""
     return Rotation.from_rotvec(angle * np.eye(3)[axis]).as_matrix().T
+
+
+def assert_drawn(png: Any, min_pixels: int = 300) -> np.ndarray:
+    """A figure file that holds a drawing: a PNG of at least ``min_pixels`` on each side whose
+    grey levels vary (not a blank page); returns its grey levels."""
+    from PIL import Image
+
+    with Image.open(png) as image:
+        assert image.format == "PNG", image.format
+        grey = np.asarray(image.convert("L"), dtype=float)
+    assert min(grey.shape) >= min_pixels, grey.shape
+    assert grey.std() > 10.0, f"{png}: a blank figure (grey-level spread {grey.std():.1f})"
+    return grey

@@ -7,6 +7,7 @@ import re
 import pytest
 
 from agents.cli import evaluate_parser, main_evaluate, main_rollout, rollout_parser, train_parser
+from tests.helpers import assert_drawn
 
 
 def test_evaluate_command_writes_metrics_and_plots(tmp_path, capsys):
@@ -25,7 +26,7 @@ def test_evaluate_command_writes_metrics_and_plots(tmp_path, capsys):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["policies"]["mrp_pd"]["success_rate"] == 1.0
     assert summary["policies"]["random"]["success_rate"] == 0.0
-    assert (out / "comparison.png").read_bytes()[:4] == b"\x89PNG"
+    assert_drawn(out / "comparison.png")
     printed = capsys.readouterr().out
     assert "mrp_pd" in printed and "success" in printed
 
@@ -78,7 +79,6 @@ def test_burn_metrics_include_delta_v(tmp_path):
 
 def test_rollout_command_writes_the_episode_it_flew(tmp_path, capsys):
     import numpy as np
-    from PIL import Image
 
     assert main_rollout(["baseline:mrp_pd", "--env-kwargs", '{"task": "pointing_easy"}', "--output",
                          str(tmp_path)]) == 0
@@ -87,8 +87,8 @@ def test_rollout_command_writes_the_episode_it_flew(tmp_path, capsys):
     saved = np.load(tmp_path / "mrp_pd_seed10000.npz")
     assert saved["attitude_error_deg"].shape == saved["rate_deg_s"].shape and saved["attitude_error_deg"].size > 100
     assert saved["attitude_error_deg"][-1] == pytest.approx(final, abs=5e-4)  # the printed figure, rounded
-    image = np.asarray(Image.open(tmp_path / "mrp_pd_seed10000.png").convert("L"), dtype=float)
-    assert image.shape[0] > image.shape[1] > 400 and image.std() > 10.0  # five panels drawn, not a blank page
+    image = assert_drawn(tmp_path / "mrp_pd_seed10000.png")
+    assert image.shape[0] > image.shape[1]  # five panels, one above the other
 
 
 @pytest.mark.parametrize("parser", [train_parser, evaluate_parser, rollout_parser])
@@ -140,7 +140,7 @@ def test_learning_curves_plot_every_run_from_its_evaluations_csv(tmp_path):
                                          for n in (64, 100_000, 200_000)))
         runs[f"seed {seed}"] = list(csv.DictReader(open(path)))
     png = plot_learning_curves(runs, tmp_path / "curves" / "learning_curves.png")
-    assert png.read_bytes()[:4] == b"\x89PNG"
+    assert_drawn(png)
     with pytest.raises(ValueError, match=r"seed 3: evaluations.csv rows lack the column\(s\) \['mean_return'\]"):
         plot_learning_curves({"seed 3": [{"timesteps": "64", "success_rate": "0", "mean_final_error_deg": "1"}]},
                              tmp_path / "bad.png")

@@ -10,6 +10,7 @@ import pytest
 from agents.cli import main
 from agents.comparison import Horizons, headline_metrics
 from agents.plots import common_bins, comparison_figure, informative
+from tests.helpers import assert_drawn
 
 SEEDS = list(range(100, 120))
 
@@ -98,5 +99,5 @@ def test_rigid_reference_writes_the_paired_slosh_vs_rigid_figure(tmp_path, capsy
     main(["evaluate", "baseline:mrp_pd", "--episodes", "3", "--plot-episodes", "0", "--output", str(tmp_path),
           "--env-kwargs", '{"max_episode_steps": 20}', "--rigid-reference"])
     png = tmp_path / "rigid_reference_mrp_pd.png"
-    assert png.read_bytes()[:4] == b"\x89PNG"
-    assert (tmp_path / "comparison.png").read_bytes()[:4] == b"\x89PNG"
+    assert_drawn(png)
+    assert_drawn(tmp_path / "comparison.png")
