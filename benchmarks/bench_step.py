@@ -1,0 +1,120 @@
+"""Speed regression: one ``env.step`` of every registered env against references in the same run.
+
+    python benchmarks/bench_step.py [--steps 20000] [--repeats 5] [--batch 256 1024]
+
+For every registered id (``slosh_gym.ENVIRONMENTS``, ``gym.make`` with its defaults): the cost
+of one ``env.step`` with zero actions (resets included), best of ``--repeats`` runs of
+``--steps`` steps, as a ratio to two references timed in turn with it, so a change of load hits
+all alike:
+
+- Gymnasium's ``Pendulum-v1`` (``gym.make``), the usual yardstick of a cheap env;
+- a hub-only spacecraft (``Pointing-v0`` with a rigid hub: no slosh masses, tanks or thrusters),
+  the cost of the env machinery around the smallest physics;
+
+and for the bound numba puts on any of it, one call of an empty compiled function. Then the
+native vector env's env-steps/s at ``--batch`` sub-envs (Pointing-v0, zero actions).
+
+Comparing two revisions in one run: check both out side by side (``git worktree add
+../before REV``) and run this script from each in turn, interleaved, with each tree first on
+``PYTHONPATH`` (``PYTHONPATH=../before python ../before/benchmarks/bench_step.py``), then again
+the other way round; compare the ratios, which cancel most of the machine's load.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from collections.abc import Callable
+
+import gymnasium as gym
+import numba
+import numpy as np
+
+import slosh_gym
+from slosh_gym.resources import read_config
+
+def hub_only_spacecraft() -> dict:
+    """The Pointing-v0 spacecraft's hub alone (a rigid body, nothing else)."""
+    preset = read_config("geo_sat_2000kg", "spacecraft", "spacecraft", "preset")
+    return {"name": "hub_only", "hub": preset["hub"]}
+
+
+def step_cost(env: gym.Env, steps: int) -> Callable[[], float]:
+    """A timer of ``steps`` zero-action ``env.step`` calls (resets included) [s per step]."""
+    zero = np.zeros(env.action_space.shape, dtype=env.action_space.dtype)
+    env.reset(seed=0)
+
+    def run() -> float:
+        start = time.perf_counter()
+        for _ in range(steps):
+            if any(env.step(zero)[2:4]):
+                env.reset()
+        return (time.perf_counter() - start) / steps
+
+    return run
+
+
+def dispatch_cost(calls: int) -> Callable[[], float]:
+    """A timer of ``calls`` calls of an empty compiled function with two array arguments [s each]."""
+
+    @numba.njit
+    def empty(a: np.ndarray, b: np.ndarray) -> None:
+        pass
+
+    a, b = np.zeros(8), np.zeros(8)
+    empty(a, b)
+
+    def run() -> float:
+        start = time.perf_counter()
+        for _ in range(calls):
+            empty(a, b)
+        return (time.perf_counter() - start) / calls
+
+    return run
+
+
+def vector_rate(num_envs: int, steps: int) -> float:
+    """Env-steps/s of the native vector env of Pointing-v0 (zero actions, autoresets), best of 3."""
+    envs = gym.make_vec("SloshGym/Pointing-v0", num_envs=num_envs)
+    envs.reset(seed=0)
+    zero = np.zeros(envs.action_space.shape, dtype=np.float32)
+    envs.step(zero)
+    best = 0.0
+    for _ in range(3):
+        start = time.perf_counter()
+        for _ in range(steps):
+            envs.step(zero)
+        best = max(best, steps * num_envs / (time.perf_counter() - start))
+    envs.close()
+    return best
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--steps", type=int, default=20_000, help="env steps per timing (default 20000)")
+    p.add_argument("--repeats", type=int, default=5, help="timings per env; the best counts (default 5)")
+    p.add_argument("--batch", type=int, nargs="+", default=[256, 1024], help="vector env sizes (default 256 1024)")
+    args = p.parse_args()
+    timers = {"Pendulum-v1": step_cost(gym.make("Pendulum-v1"), args.steps),
+              "hub only (Pointing-v0)": step_cost(gym.make("SloshGym/Pointing-v0", spacecraft=hub_only_spacecraft()),
+                                                  args.steps),
+              **{env_id: step_cost(gym.make(env_id), args.steps) for env_id in slosh_gym.ENVIRONMENTS},
+              "empty compiled call": dispatch_cost(args.steps)}
+    best = {name: np.inf for name in timers}
+    for _ in range(args.repeats):  # in turn: a change of load hits every row alike
+        for name, run in timers.items():
+            best[name] = min(best[name], run())
+    pendulum, hub = best["Pendulum-v1"], best["hub only (Pointing-v0)"]
+    print(f"slosh_gym {slosh_gym.__version__}: best of {args.repeats} x {args.steps} zero-action steps\n")
+    print("| env | env.step [us] | / Pendulum-v1 | / hub only |")
+    print("|---|---|---|---|")
+    for name, cost in best.items():
+        print(f"| {name} | {cost * 1e6:.2f} | {cost / pendulum:.2f} | {cost / hub:.2f} |")
+    print("\n| native vector env (Pointing-v0) | env-steps/s |")
+    print("|---|---|")
+    for n in args.batch:
+        print(f"| {n} envs | {vector_rate(n, max(args.steps // n, 20)):,.0f} |")
+
+
+if __name__ == "__main__":
+    main()
