@@ -33,6 +33,7 @@ import numpy as np
 import slosh_gym
 from slosh_gym.resources import read_config
 
+
 def hub_only_spacecraft() -> dict:
     """The Pointing-v0 spacecraft's hub alone (a rigid body, nothing else)."""
     preset = read_config("geo_sat_2000kg", "spacecraft", "spacecraft", "preset")
