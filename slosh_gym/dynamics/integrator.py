@@ -16,7 +16,6 @@ thrust stops from the next step on.
 from __future__ import annotations
 
 import numba as nb
-import numpy as np
 
 from slosh_gym.dynamics.equations import equations_of_motion, limit_inputs, post_step
 from slosh_gym.dynamics.jit import inline, jit, kernel, pjit
@@ -85,12 +84,6 @@ def rk4_run(p, ip, x, u, dt, n_steps, s):
             x[k] = xt[k]
         post_step(p, ip, x, w)
     return OK
-
-
-@jit
-def rk4_advance(p, ip, x, u, dt, n_steps):
-    """``rk4_run`` with its scratch allocated here (convenient; hot loops hold their own)."""
-    return rk4_run(p, ip, x, u, dt, n_steps, np.empty(scratch_size(ip, x.shape[0], u.shape[0])))
 
 
 @pjit
