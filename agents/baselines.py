@@ -99,7 +99,7 @@ class MRPFeedback(Policy):
         self.mode = task.action_mode
         self.nominal_max_torque = float(task.max_torque)
         self.inertia = Spacecraft(model.spacecraft_config).mass_properties()["I_sc_C"]
-        self.n_torque = 0 if self.mode in ("thrusters", "wheels") else 3
+        self.n_torque = model.n_torque
         sc = model.spacecraft_config
         self.agent_thrusters = [sc.thrusters[k] for k in model.agent_thr]
         self.propellant_rates = propellant_rates(self.agent_thrusters)
@@ -170,9 +170,8 @@ class MRPFeedback(Policy):
         o = np.atleast_2d(np.asarray(obs))
         n = o.shape[0]
         g = self.gains
-        n_act = self.n_torque + len(self.agent_thrusters) + self.spin_inertia.size
-        action = np.zeros((n, n_act), dtype=np.float32)
         model = self._base.model
+        action = np.zeros((n, model.n_action), dtype=np.float32)
         if self.n_torque:
             action[:, self.n_torque:] = model.thruster_actions(0.0)  # thrusters off
         if self.spin_inertia.size:

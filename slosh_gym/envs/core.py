@@ -116,7 +116,7 @@ class TaskModel:
         self.engine = engine
         self.agent_thr = np.array(agent, dtype=np.int64)
         self.agent_thruster_names = tuple(names[k] for k in agent)
-        n_torque = 0 if task.action_mode in ("thrusters", "wheels") else 3
+        self.n_torque = n_torque = 0 if task.action_mode in ("thrusters", "wheels") else 3  # body-torque actions
         self.wheel_names = tuple(w.name for w in sc.reaction_wheels) if task.action_mode == "wheels" else ()
         if task.action_mode == "wheels" and not 0 < len(self.wheel_names) <= MAX_WHEELS:
             raise ValueError(f"task.action_mode: 'wheels' needs 1 to {MAX_WHEELS} reaction wheels on {sc.name!r} "
