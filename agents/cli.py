@@ -298,7 +298,7 @@ def missing_extra(exc: ImportError) -> str:
     """One line for a missing optional dependency: the module and the extra that installs it."""
     module = (exc.name or "").split(".")[0]
     extra = EXTRA_OF_MODULE.get(module)
-    if extra is None or str(exc).startswith(("Ray is not installed", "Basilisk")):
+    if extra is None:  # our own ImportErrors (import_ray, require_basilisk) already say it
         return str(exc)
     return f"{module} is not installed: this needs the '{extra}' extra (pip install \"slosh-gym[{extra}]\")"
 

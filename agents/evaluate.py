@@ -132,10 +132,11 @@ def evaluate(policies: list[str | Policy], episodes: int = 100, seed: int = 10_0
     env_id, env_kwargs = resolve_env([s for s in specs if s], env_id, env_kwargs)
     seeds = list(range(seed, seed + episodes))
     out = Path(output_dir) if output_dir is not None else None
-    if out:
-        check_evaluation_folder(out, overwrite)
+    earlier = check_evaluation_folder(out, overwrite) if out else []
     loaded = [load_policy(p) if isinstance(p, str) else p for p in policies]  # every spec checked first
     if out:
+        for path in earlier:  # --overwrite: the earlier evaluation's files go only now
+            path.unlink()
         out.mkdir(parents=True, exist_ok=True)
     chosen = list(range(plot_episodes)) if isinstance(plot_episodes, int) else list(plot_episodes)
     results: dict[str, tuple[list[dict[str, Any]], list[Any]]] = {}

@@ -183,16 +183,17 @@ EVALUATION_FILES = ("summary.json", "summary.csv", "summary.md", "comparison.png
                     "episode_*_seed*.png", "rigid_reference_*.md", "rigid_reference_*.json", "rigid_reference_*.png")
 
 
-def check_evaluation_folder(out: Path, overwrite: bool) -> None:
+def check_evaluation_folder(out: Path, overwrite: bool) -> list[Path]:
     """Before an evaluation runs: ``out`` must be (or become) a folder, and an empty one unless
-    ``overwrite`` (then its earlier evaluation files are removed, nothing else); ``ValueError``
-    naming the path otherwise, so no episode runs for files that could not be written."""
+    ``overwrite``; ``ValueError`` naming the path otherwise, so no episode runs for files that
+    could not be written. Returns the earlier evaluation files ``overwrite`` replaces (the caller
+    removes them once everything else is checked; nothing else in the folder is touched)."""
     for parent in (out, *out.parents):
         if parent.exists() and not parent.is_dir():
             raise ValueError(f"--output: {str(parent)!r} is a file, not a folder"
                              + (f" (in {str(out)!r})" if parent != out else ""))
     if not out.is_dir():
-        return
+        return []
     written = [p for pattern in EVALUATION_FILES for p in out.glob(pattern)]
     blocked = [p.name for p in written if p.is_dir()]
     if blocked:
@@ -202,8 +203,7 @@ def check_evaluation_folder(out: Path, overwrite: bool) -> None:
         raise ValueError(f"--output: {str(out)!r} is not empty ({', '.join(content[:6])}"
                          f"{', ...' if len(content) > 6 else ''}); pass --overwrite to replace its evaluation "
                          "files, or choose another --output (two evaluations' files would mix)")
-    for p in written:
-        p.unlink()
+    return written
 
 
 def clear_run(out: Path) -> None:

@@ -228,6 +228,7 @@ def check_storage(storage: str) -> list[dict[str, Any]]:
     driver reads the probes back. ``ValueError`` naming the nodes whose probe it cannot see (the
     storage is private to them) or that run another slosh_gym version. Returns the nodes."""
     import ray
+    from pyarrow import fs as pafs
     from ray.util.scheduling_strategies import NodeAffinitySchedulingStrategy
 
     import slosh_gym
@@ -244,8 +245,6 @@ def check_storage(storage: str) -> list[dict[str, Any]]:
         with filesystem.open_output_stream(f"{root}/{folder}/{node}") as f:
             f.write(b"ok")
         return {"node": node, "host": os.uname().nodename, "version": installed.__version__}
-
-    from pyarrow import fs as pafs
 
     filesystem, root = storage_location(storage)
     existed = filesystem.get_file_info(root).type != pafs.FileType.NotFound
@@ -304,14 +303,13 @@ def run_sweep(path: str | Path, resume: bool = False, address: str | None = None
     for t in trials:
         t["evaluation"] = sweep["evaluation"]
     import_ray()
+    from pyarrow import fs as pafs
     from ray import tune
 
     resolve_address(address)
     storage = str(out) if storage is None else str(storage) if "://" in str(storage) else str(Path(storage).resolve())
     filesystem, root = storage_location(storage)
     experiment = f"{storage.rstrip('/')}/tune" if "://" in storage else str(Path(storage) / "tune")
-    from pyarrow import fs as pafs
-
     try:  # Tune's experiment state: tuner.pkl alone (a driver that died before the first save) is none
         names = [Path(i.path).name for i in filesystem.get_file_info(pafs.FileSelector(f"{root}/tune"))]
     except FileNotFoundError:

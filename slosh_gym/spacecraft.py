@@ -29,16 +29,23 @@ class DynamicsDivergedError(FloatingPointError):
 def spring_step_error(names: list[str], p: np.ndarray, ip: np.ndarray, x: np.ndarray, dt: float,
                       step: str = "dt") -> str | None:
     """What is wrong, if a spring mass's mode at the state ``x`` is beyond RK4's stability for
-    the step ``dt`` (``spring_mass.step_limits``), naming the first such spring mass; else None."""
+    the step ``dt`` (``spring_mass.step_limits``), naming the first such spring mass (and, for a
+    batch's (p, x) with a leading axis, the sub-envs where it is); else None. No cost without
+    spring masses."""
     if not names:
         return None
     limit, rate, mass = spring_mass.step_limits(p, ip, x)
-    bad = np.flatnonzero(dt > limit)
-    if not bad.size:
+    bad = dt > limit
+    if not bad.any():
         return None
-    j = int(bad[0])
-    return (f"spring_masses[{j}] {names[j]!r}: its mode (|lambda| = {rate[j]:.4g} rad/s at {mass[j]:.4g} kg of "
-            f"slosh mass) needs an RK4 step below {limit[j]:.4g} s ({step}={dt}); use a smaller step, or "
+    rows, prefix = np.flatnonzero(bad.any(axis=-1)), ""
+    if x.ndim == 2:
+        i = int(rows[0])
+        limit, rate, mass, bad = limit[i], rate[i], mass[i], bad[i]
+        prefix = f"sub-envs {rows.tolist()} (first: {i}): "
+    j = int(np.flatnonzero(bad)[0])
+    return (f"{prefix}spring_masses[{j}] {names[j]!r}: its mode (|lambda| = {rate[j]:.4g} rad/s at {mass[j]:.4g} kg "
+            f"of slosh mass) needs an RK4 step below {limit[j]:.4g} s ({step}={dt}); use a smaller step, or "
             "stiffness_scaling: mass, which keeps the analogy's mode frequency as the tank drains")
 
 

@@ -65,6 +65,10 @@ def test_evaluate_into_a_non_empty_folder_needs_overwrite_which_keeps_other_file
     assert sorted(p.name for p in out.iterdir()) == ["mrp_pd_episodes.csv", "notes.txt", "summary.csv",
                                                      "summary.json", "summary.md"]
     assert json.loads((out / "summary.json").read_text())["seeds"] == [20, 20]
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    with pytest.raises(ValueError, match="nor a shipped model"):  # a bad policy with --overwrite loses nothing
+        main_evaluate(["pointng_ppo", "--episodes", "1", "--output", str(out), "--overwrite"])
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
 
 
 def test_burn_metrics_include_delta_v(tmp_path):

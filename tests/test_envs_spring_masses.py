@@ -53,7 +53,7 @@ def test_a_tank_drained_into_the_unstable_range_stops_the_episode_naming_the_spr
         burn(env, zero)
     envs = gym.make_vec("SloshGym/Burn-v1", num_envs=2, **kwargs)
     envs.reset(seed=0)
-    with pytest.raises(DynamicsDivergedError, match=r"sub-envs \[[0-9, ]+\]: " + NAMED):
+    with pytest.raises(DynamicsDivergedError, match=r"sub-envs \[[0-9, ]+\] \(first: \d\): " + NAMED):
         for _ in range(300):
             envs.step(np.zeros((2, *zero.shape), dtype=np.float32))
 

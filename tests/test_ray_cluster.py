@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import secrets
 import shutil
 import signal
@@ -313,7 +314,8 @@ def test_a_sweep_with_storage_private_to_each_node_is_refused_before_any_trial(t
     assert done.returncode == 2, done.stdout[-2000:] + done.stderr[-3000:]
     last = done.stderr.strip().splitlines()[-1]  # one line, no traceback
     assert last.startswith("slosh-gym sweep: error: --storage ") and "not storage the whole cluster shares" in last
-    assert last.count("(") >= 2 and "Traceback" not in done.stderr  # both workers named: host (node id)
+    named = re.findall(r"\S+ \(([0-9a-f]{8})\)", last.split("wrote their probe")[0])
+    assert len(set(named)) == 2 and "Traceback" not in done.stderr  # both workers, by host (node id)
     assert not out.exists()  # refused before anything was written
 
 

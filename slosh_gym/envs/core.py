@@ -23,7 +23,7 @@ from gymnasium import spaces
 
 from slosh_gym.config import SpacecraftConfig, check_real_array
 from slosh_gym.dynamics import layout as L
-from slosh_gym.dynamics import pendulum, spring_mass
+from slosh_gym.dynamics import pendulum
 from slosh_gym.dynamics.integrator import OK, rk4_run
 from slosh_gym.dynamics.registry import PENDULUM, REACTION_WHEEL
 from slosh_gym.envs import kernels as K
@@ -225,25 +225,14 @@ class TaskModel:
         if task.steering is not None:
             ep["turn_axis_N"] = K.quat_rotate(q_rn, tuple(self._turn_axis_B(rng)))
         ep["prop0"] = K.propellant_total(p, self.ip, x)
-        stiff = spring_step_error(self.spring_names, p, self.ip, x, task.integrator_dt, "integrator_dt")
+        stiff = self.stiff_springs(p, x)
         if stiff:
             raise ValueError(f"{stiff} (this episode's draw: task.randomization, e.g. its fill_fraction)")
 
     def stiff_springs(self, p: np.ndarray, x: np.ndarray) -> str | None:
         """What is wrong when a spring mass's mode (its tank drained) outgrew the integrator step,
-        for one spacecraft's (p, x) or a batch's: the first such sub-env and spring mass; None
-        when none did (at no cost for spacecraft without spring masses)."""
-        if not self.spring_names:
-            return None
-        dt = self.task.integrator_dt
-        if x.ndim == 1:
-            return spring_step_error(self.spring_names, p, self.ip, x, dt, "integrator_dt")
-        bad = np.flatnonzero((dt > spring_mass.step_limits(p, self.ip, x)[0]).any(axis=1))
-        if not bad.size:
-            return None
-        i = int(bad[0])
-        first = spring_step_error(self.spring_names, p[i], self.ip, x[i], dt, "integrator_dt")
-        return f"sub-envs {bad.tolist()}: {first} (sub-env {i})"
+        for one spacecraft's (p, x) or a batch's; None when none did."""
+        return spring_step_error(self.spring_names, p, self.ip, x, self.task.integrator_dt, "integrator_dt")
 
     def _turn_axis_B(self, rng: np.random.Generator) -> np.ndarray:
         """A random unit vector normal to the thrust axis (drawn last, after the v0 draws)."""
