@@ -16,7 +16,7 @@ from typing import Any
 
 from stable_baselines3.common.callbacks import BaseCallback
 
-from agents.policies import PPOPolicy
+from agents.policies import SB3Policy, load_policy
 from agents.rollout import run_episodes, summarize
 from agents.run_files import RunFolder, write_pair, write_set
 
@@ -98,14 +98,17 @@ class PeriodicEval(_Every):
         self.report = report
         self.env_kwargs = cfg["env_kwargs"] if ev["env_kwargs"] is None else ev["env_kwargs"]
         self.seeds = list(range(ev["seed"], ev["seed"] + ev["episodes"]))
+        spec = cfg["residual"]["baseline"]
+        self.residual = load_policy(spec) if spec is not None else None
 
     def fire(self) -> None:
         self.evaluate()
 
     def evaluate(self) -> dict[str, Any]:
         t0 = time.time()
-        pol = PPOPolicy(self.model, statistics_of(self.training_env), action_repeat=self.cfg["action_repeat"],
-                        observation_history=self.cfg["observation_history"])
+        pol = SB3Policy(self.model, statistics_of(self.training_env), action_repeat=self.cfg["action_repeat"],
+                        observation_history=self.cfg["observation_history"], algorithm=self.cfg["algorithm"],
+                        residual=self.residual, deterministic_action=self.cfg["deterministic_action"])
         s = summarize(run_episodes(pol, self.cfg["env_id"], self.seeds, self.env_kwargs)[0])
         row = {"timesteps": self.num_timesteps, "wall_s": round(time.time() - self.started, 1),
                **{k: s[k] for k in EVAL_COLUMNS if k in s}}

@@ -2,10 +2,13 @@
 
 The file maps a batch of raw observations ``obs`` (float32, (n, obs_dim)) to deterministic
 actions ``action`` (float32, (n, act_dim)) with everything in between baked in: the
-VecNormalize observation normalisation and clipping, the actor MLP, the Gaussian's mean and the
-clipping to the action bounds, i.e. what ``agents.policies.PPOPolicy.act`` computes for one
-decision. The graph is written node by node from the weights (``onnx.helper``), so no exporter
-tracing is involved. ``action_repeat`` (a decision held for that many env steps) is state
+VecNormalize observation normalisation and clipping, the actor MLP, and the policy's deterministic
+action for the env it was trained on (metadata ``deterministic_action``): from the Gaussian's mean
+and standard deviation the expected command (``agents.expected_command``, for the command floors
+in the metadata as ``command_floor``), or the mean clipped to the action bounds, i.e. what
+``agents.policies.SB3Policy.act`` computes for one decision of a (non-residual) PPO model. The
+graph is written node by node from the weights (``onnx.helper``), so no exporter tracing is
+involved. ``action_repeat`` (a decision held for that many env steps) is state
 across steps and stays with the caller: it is in the file's metadata, with the env id and
 kwargs the policy was trained on. So is ``observation_history`` k: a policy trained with k > 1
 takes ``obs`` of k * obs_dim, the observations of its last k decisions concatenated oldest
@@ -29,7 +32,9 @@ from typing import Any
 
 import numpy as np
 
+from agents.expected_command import INV_SQRT_2PI, SQRT_HALF, command_floor
 from agents.policies import PPOPolicy
+from agents.rollout import make_batch
 
 OPSET = 17
 ACTIVATIONS = {"Tanh": "Tanh", "ReLU": "Relu"}  # torch module -> ONNX operator
@@ -61,8 +66,43 @@ def actor_layers(policy: Any) -> list[tuple[str, np.ndarray | None, np.ndarray |
     return layers
 
 
-def onnx_graph(policy: PPOPolicy, metadata: dict[str, str]) -> Any:
-    """The ONNX model of ``policy``'s deterministic action."""
+def expected_command_nodes(mean: str, std: np.ndarray, floor: np.ndarray, const: Any) -> list[Any]:
+    """Nodes from the Gaussian's ``mean`` to ``action``, the expected command
+    ``agents.expected_command.expected_clip(mean, std, floor, 1)``, held inside [floor, 1]."""
+    from onnx import helper
+
+    nodes = []
+
+    def psi(z: str) -> str:  # z Phi(z) + phi(z)
+        nodes.extend([
+            helper.make_node("Mul", [z, const(f"{z}_sqrt_half", SQRT_HALF)], [f"{z}_s"]),
+            helper.make_node("Erf", [f"{z}_s"], [f"{z}_erf"]),
+            helper.make_node("Add", [f"{z}_erf", const(f"{z}_one", 1.0)], [f"{z}_2cdf"]),
+            helper.make_node("Mul", [f"{z}_2cdf", const(f"{z}_half", 0.5)], [f"{z}_cdf"]),
+            helper.make_node("Mul", [z, f"{z}_cdf"], [f"{z}_zcdf"]),
+            helper.make_node("Mul", [z, z], [f"{z}_sq"]),
+            helper.make_node("Mul", [f"{z}_sq", const(f"{z}_minus_half", -0.5)], [f"{z}_arg"]),
+            helper.make_node("Exp", [f"{z}_arg"], [f"{z}_exp"]),
+            helper.make_node("Mul", [f"{z}_exp", const(f"{z}_norm", INV_SQRT_2PI)], [f"{z}_pdf"]),
+            helper.make_node("Add", [f"{z}_zcdf", f"{z}_pdf"], [f"{z}_psi"])])
+        return f"{z}_psi"
+
+    nodes += [helper.make_node("Sub", [mean, const("floor", floor)], ["above_floor"]),
+              helper.make_node("Div", ["above_floor", const("std", std)], ["z_low"]),
+              helper.make_node("Sub", [mean, const("one", 1.0)], ["above_one"]),
+              helper.make_node("Div", ["above_one", "std"], ["z_high"])]
+    gap = [psi("z_low"), psi("z_high")]
+    nodes += [helper.make_node("Sub", gap, ["psi_gap"]),
+              helper.make_node("Mul", ["psi_gap", "std"], ["spread"]),
+              helper.make_node("Add", ["floor", "spread"], ["expected"]),
+              helper.make_node("Max", ["expected", "floor"], ["expected_floored"]),
+              helper.make_node("Min", ["expected_floored", "one"], ["action"])]
+    return nodes
+
+
+def onnx_graph(policy: PPOPolicy, metadata: dict[str, str], floor: np.ndarray, mode: str) -> Any:
+    """The ONNX model of ``policy``'s deterministic action (``mode``: the expected command for an
+    env whose ``command_floor`` is ``floor``, or the clipped mean)."""
     import onnx
     from onnx import TensorProto, helper, numpy_helper
 
@@ -99,9 +139,10 @@ def onnx_graph(policy: PPOPolicy, metadata: dict[str, str]) -> Any:
         else:
             nodes.append(helper.make_node(op, [x], [y]))
         x = y
-    space = policy.model.action_space
-    nodes.append(helper.make_node("Clip", [x, const("action_low", space.low.min()),
-                                           const("action_high", space.high.max())], ["action"]))
+    if mode == "expected":
+        nodes += expected_command_nodes(x, np.exp(sb3.log_std.detach().numpy()), floor, const)
+    else:  # the Gaussian's centre, clipped to the action bounds
+        nodes.append(helper.make_node("Clip", [x, const("action_low", -1.0), const("action_high", 1.0)], ["action"]))
     graph = helper.make_graph(
         nodes, "slosh_gym_ppo_policy",
         [helper.make_tensor_value_info("obs", TensorProto.FLOAT, ["batch", obs_dim])],
@@ -123,17 +164,25 @@ def export_onnx(model_spec: str | Path, output: str | Path | None = None) -> Pat
     from slosh_gym import __version__
 
     policy = PPOPolicy.load(model_spec)
+    if policy.algorithm.name != "ppo" or policy.residual is not None:
+        raise ValueError(f"model: ONNX export takes a non-residual PPO model (this one: algorithm "
+                         f"{policy.algorithm.name!r}" + (f", residual on {policy.trained.residual}" if policy.residual
+                                                         else "") + ")")
     space = policy.model.action_space
-    if not (np.all(space.low == space.low.min()) and np.all(space.high == space.high.max())):
-        raise ValueError("model: the action bounds must be the same for every action component")
+    if not (np.all(space.low == -1.0) and np.all(space.high == 1.0)):
+        raise ValueError("model: the action bounds must be [-1, 1] for every action component")
     env_id, env_kwargs = resolve_env([str(model_spec)])
+    env = make_batch(env_id, 1, env_kwargs)
+    floor, mode = command_floor(env, space.shape[0]), policy.deterministic_mode(env)
+    env.close()
     metadata = {"env_id": env_id, "env_kwargs": json.dumps(env_kwargs), "action_repeat": str(policy.action_repeat),
-                "observation_history": str(policy.observation_history), "source": str(model_spec),
+                "observation_history": str(policy.observation_history), "deterministic_action": mode,
+                "command_floor": json.dumps(floor.tolist()), "source": str(model_spec),
                 "slosh_gym_version": __version__}
     name = Path(model_spec).stem if Path(model_spec).suffix == ".zip" else Path(model_spec).name
     path = Path(output) if output is not None else Path(f"{name}.onnx")
     path.parent.mkdir(parents=True, exist_ok=True)
-    onnx.save(onnx_graph(policy, metadata), str(path))
+    onnx.save(onnx_graph(policy, metadata, floor, mode), str(path))
     return path
 
 
@@ -160,22 +209,27 @@ def recorded_observations(policy: PPOPolicy, env_id: str, env_kwargs: dict[str, 
 
 
 def max_difference(path: str | Path, policy: PPOPolicy, obs: np.ndarray) -> float:
-    """Largest |ONNX action - SB3 deterministic action| over ``obs`` (onnxruntime)."""
+    """Largest |ONNX action - the policy's deterministic action| over the model inputs ``obs``
+    (onnxruntime; the command floor and deterministic action the file was exported for, from its
+    metadata)."""
+    import onnx
     import onnxruntime as ort
 
+    props = {p.key: p.value for p in onnx.load(str(path)).metadata_props}
+    floor = np.array(json.loads(props["command_floor"]), dtype=float)
     session = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"])
     onnx_actions = session.run(["action"], {"obs": obs})[0]
-    sb3_actions, _ = policy.model.predict(policy.normalize(obs), deterministic=True)
-    return float(np.max(np.abs(onnx_actions - sb3_actions)))
+    actions = policy.command(policy.decide(obs), floor, props["deterministic_action"])
+    return float(np.max(np.abs(onnx_actions - actions)))
 
 
 def export_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="slosh-gym export-onnx",
         description="Export a trained PPO policy to one ONNX file (observation normalisation and clipping, "
-                    "deterministic action, action clipping), then check it with onnxruntime against SB3's "
-                    "deterministic actions on the inputs of the policy's own decisions in seeded episodes "
-                    "(stacked with the model's observation_history).",
+                    "actor, the expected command of its Gaussian within the action bounds), then check it with "
+                    "onnxruntime against the policy's deterministic actions on the inputs of its own decisions in "
+                    "seeded episodes (stacked with the model's observation_history).",
         epilog="examples:\n  slosh-gym export-onnx pointing_ppo\n"
                "  slosh-gym export-onnx runs/pointing_ppo/best -o policy.onnx",
         formatter_class=argparse.RawDescriptionHelpFormatter)

@@ -1,4 +1,4 @@
-"""One policy interface for PPO models and classical baselines.
+"""One policy interface for trained models (``agents.algorithms``) and classical baselines.
 
 A policy maps a batch of observations to a batch of actions::
 
@@ -6,7 +6,8 @@ A policy maps a batch of observations to a batch of actions::
 
 ``env`` is the native vector env (``slosh_gym.envs.vector.SloshVectorEnv``) the observations
 came from, or a single env (then ``obs`` has shape (obs_dim,) and one action comes back).
-PPO policies only use ``obs``; baselines may read the env's configuration (``env.task``,
+Trained policies only use ``obs`` (and the env's ``command_floor``, and a residual's baseline what
+that baseline reads); baselines may read the env's configuration (``env.task``,
 ``env.model``) and, if they say so, its true state.
 
 ``load_policy(spec)`` builds one from a string:
@@ -16,7 +17,8 @@ PPO policies only use ``obs``; baselines may read the env's configuration (``env
 - a model folder (a run's ``best/``), a ``.zip`` saved by ``agents.train`` with its
   ``vecnormalize*.pkl`` beside it, or the name of a shipped model (``pointing_ppo``, ``burn_ppo``:
   ``slosh_gym/models/``);
-- a model folder of the rllib engine (``rl_module/`` inside, ``agents.rllib_policy``).
+- a model folder of the rllib engine (``rl_module/`` inside, ``agents.rllib_policy``);
+- ``"random"``, ``"zero"``: uniform random actions, the action that commands nothing.
 """
 
 from __future__ import annotations
@@ -27,6 +29,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from agents.expected_command import command, command_floor, resolve
+
+# how a deterministic action is made: the expected physical command, the clipped mean, or the
+# expected command unless the env echoes throttles in its observation (agents.expected_command.resolve)
+DETERMINISTIC_ACTIONS = ("auto", "expected", "mean")
 
 
 class Policy:
@@ -60,6 +68,20 @@ class RandomPolicy(Policy):
         return self.rng.uniform(-1.0, 1.0, shape).astype(np.float32)
 
 
+class ZeroPolicy(Policy):
+    """The action that commands nothing: zero torques and wheel torques, every throttle closed
+    (the task's thruster mapping of 0); the engine of a thrust task still burns. The benchmark's
+    score 0 (``agents.benchmark``)."""
+
+    name = "zero"
+
+    def act(self, obs: np.ndarray, env: Any) -> np.ndarray:
+        model = getattr(env, "unwrapped", env).model
+        action = np.zeros(model.n_action, dtype=np.float32)
+        action[model.n_torque:model.n_torque + len(model.agent_thr)] = model.thruster_actions(0.0)
+        return np.tile(action, (np.shape(obs)[0], 1)) if np.ndim(obs) == 2 else action
+
+
 def _normalize_obs(stats: Any, obs: np.ndarray) -> np.ndarray:
     """VecNormalize's observation normalisation (training=False) from its saved statistics."""
     if stats is None or not getattr(stats, "norm_obs", False):
@@ -80,6 +102,9 @@ class TrainedFor:
     action_repeat: int
     observation_history: int
     config_path: Path
+    algorithm: str = "ppo"
+    residual: str | None = None  # the residual's baseline spec
+    deterministic_action: str = "mean"  # the run config's; mean for a config.yaml that predates the key
 
 
 def run_config_of(model_path: Path) -> tuple[Path, dict[str, Any]] | None:
@@ -105,25 +130,21 @@ def trained_for(model_path: Path) -> TrainedFor | None:
         return None
     cfg_path, raw = found
     cfg = load_run_config(cfg_path)
+    deterministic_action = raw.get("deterministic_action", "mean")
     env = make_batch(cfg["env_id"], 1, cfg["env_kwargs"])
     mode = env.task.action_mode
     env.close()
     return TrainedFor(cfg["env_id"], cfg["env_kwargs"], mode, cfg["normalize"]["obs"], cfg["action_repeat"],
-                      cfg["observation_history"], cfg_path)
+                      cfg["observation_history"], cfg_path, cfg["algorithm"], cfg["residual"]["baseline"],
+                      deterministic_action)
 
 
-def load_model(zip_path: Path, **kwargs: Any) -> Any:
-    """``PPO.load`` with a ``ValueError`` naming the file when it is not a loadable model."""
-    from stable_baselines3 import PPO
+def load_model(zip_path: Path, algorithm: str = "ppo", **kwargs: Any) -> Any:
+    """The saved model of ``algorithm`` (``agents.algorithms``) with a ``ValueError`` naming the
+    file when it is not a loadable model."""
+    from agents.algorithms import ALGORITHMS
 
-    try:
-        return PPO.load(str(zip_path), device="cpu", **kwargs)
-    except ValueError as exc:
-        if "spaces do not match" in str(exc):  # SB3's check of the env given to load()
-            raise ValueError(f"{zip_path}: {exc}") from None
-        raise ValueError(f"{zip_path}: not a loadable stable-baselines3 model ({exc})") from None
-    except Exception as exc:  # a cut-off or foreign zip: AssertionError, BadZipFile, KeyError, EOFError, ...
-        raise ValueError(f"{zip_path}: not a loadable stable-baselines3 model ({type(exc).__name__}: {exc})") from None
+    return ALGORITHMS[algorithm].load(zip_path, **kwargs)
 
 
 def load_stats(pkl_path: Path) -> Any:
@@ -148,18 +169,38 @@ def _same_box(a: Any, b: Any) -> bool:
             and np.array_equal(a.high, b.high))
 
 
-class PPOPolicy(Policy):
-    """A stable-baselines3 PPO model plus its VecNormalize statistics; deterministic actions
-    (the mean of the Gaussian, clipped to [-1, 1]) unless ``deterministic=False``.
+class SB3Policy(Policy):
+    """A stable-baselines3 model (PPO, RecurrentPPO, SAC, TD3: ``agents.algorithms``) plus its
+    VecNormalize statistics; deterministic actions unless ``deterministic=False`` (then samples,
+    clipped to [-1, 1]).
+
+    The deterministic action commands the policy's expected physical command, the mean over its
+    action distribution of what the env makes of a clipped sample (``agents.expected_command``;
+    the env's ``command_floor`` says which components are throttles that only open above 0);
+    ``deterministic_action="mean"`` gives the distribution's centre clipped to [-1, 1] instead
+    (biased wherever the distribution reaches a bound); ``"auto"`` (the default) the expected
+    command, except on an env that observes its previous action with throttle components, where the
+    expected throttle would be echoed back outside what training saw (then the centre). A
+    ``residual`` baseline's action is added to every step's command (``agents.residual``).
 
     ``observation_history`` k > 1: the model's input is the observations of the last k decisions
     (``model_input``). ``trained`` (read by ``load`` from the run's config.yaml, with
-    ``action_repeat`` and ``observation_history``) lets ``check_env`` refuse an env of another id
-    or action mode; the spaces are always checked."""
+    ``action_repeat``, ``observation_history``, the algorithm and the residual) lets ``check_env``
+    refuse an env of another id or action mode; the spaces are always checked."""
 
     def __init__(self, model: Any, vecnormalize: Any = None, name: str = "ppo", deterministic: bool = True,
-                 action_repeat: int = 1, trained: TrainedFor | None = None, observation_history: int = 1) -> None:
+                 action_repeat: int = 1, trained: TrainedFor | None = None, observation_history: int = 1,
+                 deterministic_action: str = "auto", algorithm: str = "ppo", residual: Policy | None = None
+                 ) -> None:
+        from agents.algorithms import algorithm as algorithm_entry
+
+        if deterministic_action not in DETERMINISTIC_ACTIONS:
+            raise ValueError(f"deterministic_action: must be one of {list(DETERMINISTIC_ACTIONS)} "
+                             f"(got {deterministic_action!r})")
         self.model = model
+        self.algorithm = algorithm_entry(algorithm)
+        self.residual = residual
+        self.deterministic_action = deterministic_action
         self.vecnormalize = vecnormalize
         self.name = name
         self.deterministic = deterministic
@@ -167,23 +208,30 @@ class PPOPolicy(Policy):
         self.observation_history = int(observation_history)
         self.trained = trained
         self.last_input: np.ndarray | None = None  # the model's input at the latest decision (not normalised)
-        self._held: np.ndarray | None = None
+        self._decision: Any = None  # the held decision (agents.algorithms.Decision)
         self._count = 0
         self._history: Any = None  # SB3 StackedObservations of the current episodes
+        self._state: dict[str, Any] = {}  # a recurrent policy's LSTM state
 
     def reset(self, env: Any = None) -> None:
-        """Start of episodes: the next act() decides afresh (action_repeat > 1 holds actions
-        for action_repeat calls, counted from here; all sub-envs are assumed in phase) and the
-        observation history starts again from zeros."""
-        self._held = None
+        """Start of episodes: the next act() decides afresh (action_repeat > 1 holds decisions
+        for action_repeat calls, counted from here; all sub-envs are assumed in phase), the
+        observation history and a recurrent policy's state start again from zeros."""
+        self._decision = None
         self._count = 0
         self._history = None
+        self._state = {}
+        if self.residual is not None and env is not None:
+            self.residual.reset(env)
 
     @classmethod
-    def load(cls, path: str | Path, name: str | None = None, deterministic: bool = True) -> PPOPolicy:
+    def load(cls, path: str | Path, name: str | None = None, deterministic: bool = True,
+             deterministic_action: str | None = None) -> SB3Policy:
         """From a model folder (``model.zip`` + ``vecnormalize.pkl``) or a ``.zip`` path (its
         statistics: ``vecnormalize.pkl`` beside it, or the checkpoint's
-        ``*_vecnormalize_<steps>_steps.pkl``). ``ValueError`` naming the file for a model or
+        ``*_vecnormalize_<steps>_steps.pkl``); the algorithm, residual and deterministic action
+        (unless given) from the run's config.yaml (PPO, none and ``auto`` without one; ``mean``
+        for a config.yaml that predates the key). ``ValueError`` naming the file for a model or
         statistics file that cannot be read, an invalid run config, or statistics missing
         although the run config says the observations were normalised."""
         import torch
@@ -191,7 +239,8 @@ class PPOPolicy(Policy):
         torch.set_num_threads(1)
         zip_path, stats_path = resolve_model_files(path)
         trained = trained_for(zip_path)
-        model = load_model(zip_path)
+        algorithm = trained.algorithm if trained else "ppo"
+        model = load_model(zip_path, algorithm)
         stats = load_stats(stats_path) if stats_path is not None else None
         if trained is not None and trained.normalize_obs and stats is None:
             raise ValueError(f"{zip_path}: its run config {trained.config_path} says the observations were "
@@ -202,9 +251,13 @@ class PPOPolicy(Policy):
             if tuple(n_stats) != tuple(n_model):
                 raise ValueError(f"{stats_path}: statistics for observations of shape {tuple(n_stats)}, the model "
                                  f"{zip_path} takes {tuple(n_model)}")
-        return cls(model, stats, name=name or "ppo", deterministic=deterministic,
+        residual = load_policy(trained.residual) if trained is not None and trained.residual else None
+        if deterministic_action is None:
+            deterministic_action = trained.deterministic_action if trained is not None else "auto"
+        return cls(model, stats, name=name or algorithm, deterministic=deterministic,
                    action_repeat=trained.action_repeat if trained else 1, trained=trained,
-                   observation_history=trained.observation_history if trained else 1)
+                   observation_history=trained.observation_history if trained else 1,
+                   deterministic_action=deterministic_action, algorithm=algorithm, residual=residual)
 
     def input_space(self, observation_space: Any) -> Any:
         """The space of the model's input for an env with ``observation_space``: that space, or
@@ -235,6 +288,18 @@ class PPOPolicy(Policy):
             stacked = self._history.update(batch, np.zeros(batch.shape[0], dtype=bool), [{} for _ in batch])[0]
         return stacked.reshape(*obs.shape[:-1], -1).copy()
 
+    def action_space_for(self, env_space: Any) -> Any:
+        """The model's action space for an env with ``env_space``: that space, or with a residual
+        its bounds times ``agents.residual.RESIDUAL_BOUND``."""
+        if self.residual is None:
+            return env_space
+        from gymnasium import spaces
+
+        from agents.residual import RESIDUAL_BOUND
+
+        return spaces.Box(RESIDUAL_BOUND * env_space.low, RESIDUAL_BOUND * env_space.high, env_space.shape,
+                          env_space.dtype)
+
     def check_env(self, env: Any, env_id: str) -> None:
         """``ValueError`` unless ``env`` has the spaces, id and action mode the model was trained with."""
         problems = []
@@ -244,7 +309,7 @@ class PPOPolicy(Policy):
             kwargs = f" with env_kwargs {self.trained.env_kwargs}" if self.trained is not None else ""
             problems.append(f"observation space {_space_text(obs_space)}{stacked} (trained on "
                             f"{_space_text(self.model.observation_space)}{kwargs})")
-        if not _same_box(self.model.action_space, act_space):
+        if not _same_box(self.model.action_space, self.action_space_for(act_space)):
             problems.append(f"action space {_space_text(act_space)} (trained on "
                             f"{_space_text(self.model.action_space)})")
         if self.trained is not None:
@@ -255,17 +320,43 @@ class PPOPolicy(Policy):
         if problems:
             source = f" ({self.trained.config_path})" if self.trained else ""
             raise ValueError(f"policy {self.name!r}{source} does not fit the env: " + "; ".join(problems))
+        if self.residual is not None:
+            self.residual.check_env(env, env_id)
 
     def normalize(self, obs: np.ndarray) -> np.ndarray:
         return _normalize_obs(self.vecnormalize, np.asarray(obs, dtype=np.float32))
 
+    def decide(self, model_input: np.ndarray) -> Any:
+        """The model's decision (``agents.algorithms.Decision``, batched) for a (not normalised)
+        model input, batched or single."""
+        from agents.algorithms import decide
+
+        batch = self.normalize(np.atleast_2d(model_input))
+        return decide(self.algorithm, self.model, batch, self.deterministic, self._state)
+
+    def deterministic_mode(self, env: Any) -> str:
+        """``expected`` or ``mean``: this policy's ``deterministic_action`` for ``env`` (``auto``
+        resolved by ``agents.expected_command.resolve``)."""
+        return resolve(self.deterministic_action, env, self.model.action_space.shape[0])
+
+    def command(self, decision: Any, floor: np.ndarray, mode: str, offset: np.ndarray | float = 0.0) -> np.ndarray:
+        """The env action (batched, float32) of a decision (``agents.expected_command.command``;
+        ``mode`` from ``deterministic_mode``)."""
+        return command(decision, offset, floor, expected=mode == "expected")
+
     def act(self, obs: np.ndarray, env: Any = None) -> np.ndarray:
-        if self._held is None or self._count % self.action_repeat == 0 or self._held.shape[:-1] != obs.shape[:-1]:
+        rows = np.atleast_2d(obs).shape[0]
+        if self._decision is None or self._count % self.action_repeat == 0 or self._decision.mean.shape[0] != rows:
             self.last_input = self.model_input(obs)
-            action, _ = self.model.predict(self.normalize(self.last_input), deterministic=self.deterministic)
-            self._held = np.clip(action, -1.0, 1.0)
+            self._decision = self.decide(self.last_input)
         self._count += 1
-        return self._held.copy()
+        offset = 0.0 if self.residual is None else np.atleast_2d(self.residual.act(obs, env))
+        floor = command_floor(env, self.model.action_space.shape[0])
+        action = self.command(self._decision, floor, self.deterministic_mode(env), offset)
+        return action if np.ndim(obs) == 2 else action[0]
+
+
+PPOPolicy = SB3Policy  # the name of earlier releases, when PPO was the only algorithm
 
 
 def resolve_model_files(path: str | Path) -> tuple[Path, Path | None]:
@@ -307,6 +398,8 @@ def load_policy(spec: str, env_id: str | None = None) -> Policy:
         return make_baseline(name, gains or None)
     if spec == "random":
         return RandomPolicy()
+    if spec == "zero":
+        return ZeroPolicy()
     from agents.rllib_policy import RLlibPolicy, is_rllib_model
 
     if is_rllib_model(spec):

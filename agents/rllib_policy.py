@@ -1,8 +1,9 @@
 """A policy trained by the rllib engine: its RLlib module (``rl_module/`` in a model folder).
 
-``slosh-gym evaluate runs/x/best`` loads it like a PPO model folder; actions are deterministic
-(the mean of the Gaussian), clipped to [-1, 1] as RLlib's env runners clip them. Loading needs
-the ``ray`` extra, not a running Ray.
+``slosh-gym evaluate runs/x/best`` loads it like a PPO model folder; actions are deterministic:
+the expected command of its Gaussian (mean and log std, RLlib's diagonal Gaussian inputs) within
+the action bounds, as for ``PPOPolicy`` (``agents.expected_command``). Loading needs the ``ray``
+extra, not a running Ray.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from agents.expected_command import command_floor, expected_clip
 from agents.policies import Policy
 
 RLLIB_MODULE_DIR = "rl_module"
@@ -48,7 +50,7 @@ class RLlibPolicy(Policy):
         batch = np.atleast_2d(np.asarray(obs, dtype=np.float32))
         with torch.no_grad():
             out = self.module.forward_inference({"obs": torch.from_numpy(batch)})
-            dist = self.module.get_inference_action_dist_cls().from_logits(out["action_dist_inputs"])
-            action = dist.to_deterministic().sample().numpy()
-        action = np.clip(action, -1.0, 1.0).astype(np.float32)
+            mean, log_std = torch.chunk(out["action_dist_inputs"], 2, dim=-1)
+            floor = torch.as_tensor(command_floor(env, mean.shape[-1]), dtype=mean.dtype)
+            action = expected_clip(mean, torch.exp(log_std), floor).numpy().astype(np.float32)
         return action if np.ndim(obs) == 2 else action[0]

@@ -1,4 +1,4 @@
-"""The PPO run config: defaults, the schema every value is checked against, and loading.
+"""The run config: defaults, the schema every value is checked against, and loading.
 
 ``load_run_config`` merges a YAML file (or dict) over ``DEFAULTS`` and the command-line
 overrides, then checks every section and value (unknown keys are named, with the closest known
@@ -16,6 +16,7 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from agents.algorithms import ALGORITHMS
 from slosh_gym.config import (
     check_bool,
     check_int,
@@ -37,6 +38,16 @@ REPO = Path(__file__).resolve().parents[1]
 
 DEFAULTS: dict[str, Any] = {
     "engine": "sb3",  # sb3 (stable-baselines3, agents.train) | rllib (RLlib PPO on Ray, agents.rllib_engine)
+    # ppo | recurrent_ppo | sac | td3 (agents.algorithms; rllib: ppo); hyperparameters in its section below
+    "algorithm": "ppo",
+    # residual.baseline: a baseline spec (baseline:NAME[@GAINS]) whose action the learned one is added to
+    # (agents.residual); null: the learned action alone
+    "residual": {"baseline": None},
+    # the deterministic action of evaluations: expected (the expected physical command of the action
+    # distribution, agents.expected_command) | mean (its centre, clipped) | auto (expected, unless the env
+    # observes its previous action with throttle components: mean); a model whose config.yaml predates this
+    # key is evaluated with mean, as it was when its figures were measured
+    "deterministic_action": "auto",
     "env_id": "SloshGym/Pointing-v0",
     "env_kwargs": {},  # task=..., spacecraft=..., and task overrides, passed to gym.make_vec
     "num_envs": 32,
@@ -72,6 +83,16 @@ DEFAULTS: dict[str, Any] = {
         "activation": "tanh",  # tanh | relu
         "log_std_init": -0.5,
     },
+    # recurrent_ppo: the LSTM between the observation and the ppo section's net_arch (actor and critic each)
+    "lstm": {"hidden_size": 64, "layers": 1},
+    "sac": {"learning_rate": 3.0e-4, "lr_schedule": "constant", "lr_final_fraction": 0.1, "buffer_size": 1_000_000,
+            "learning_starts": 10_000, "batch_size": 256, "tau": 0.005, "gamma": 0.995, "train_freq": 1,
+            "gradient_steps": 1, "ent_coef": "auto", "net_arch": [256, 256], "log_std_init": -3.0},
+    # action_noise_std: the Gaussian exploration noise, a fraction of the action bound
+    "td3": {"learning_rate": 1.0e-3, "lr_schedule": "constant", "lr_final_fraction": 0.1, "buffer_size": 1_000_000,
+            "learning_starts": 10_000, "batch_size": 256, "tau": 0.005, "gamma": 0.995, "train_freq": 1,
+            "gradient_steps": 1, "policy_delay": 2, "target_policy_noise": 0.2, "target_noise_clip": 0.5,
+            "action_noise_std": 0.1, "net_arch": [400, 300]},
     # extra training-only reward terms (agents.train.ShapedReward); evaluation reports the env's
     # own metrics. precision_weight * exp(-error/error_scale_deg - rate/rate_scale_deg_s) per step, plus
     # progress_weight * (error before - error after the step) [rad] (potential-based; the env must observe
@@ -127,6 +148,34 @@ def _net_arch(path: str, value: Any) -> list[int]:
     return [check_int(f"{path}[{k}]", v, 1) for k, v in enumerate(check_list(path, value))]
 
 
+def _ent_coef(path: str, value: Any) -> float | str:
+    """SAC's entropy coefficient: a number >= 0, ``auto`` or ``auto_<initial value>`` (learned)."""
+    if isinstance(value, str) and (value == "auto" or value.startswith("auto_")):
+        if value != "auto":
+            check_positive(path, _number_text(path, value[len("auto_"):], value))
+        return value
+    return check_non_negative(path, value)
+
+
+def _number_text(path: str, text: str, value: Any) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise field_error(path, "must be a number >= 0, 'auto' or 'auto_<initial value>'", value) from None
+
+
+def _baseline_spec(path: str, value: Any) -> str:
+    from agents.policies import load_policy
+
+    if not isinstance(value, str) or not value.startswith("baseline:"):
+        raise field_error(path, "must be a baseline spec 'baseline:NAME[@GAINS]' or null", value)
+    try:
+        load_policy(value)
+    except (ValueError, FileNotFoundError) as exc:
+        raise ValueError(f"{path}: {exc}") from None
+    return value
+
+
 def _env_id(path: str, value: Any) -> str:
     import gymnasium as gym
 
@@ -139,8 +188,22 @@ def _env_id(path: str, value: Any) -> str:
     return value
 
 
+def _off_policy(**extra: Check) -> dict[str, Any]:
+    return {"learning_rate": check_positive, "lr_schedule": _choice(LR_SCHEDULES), "lr_final_fraction": _between(0, 1),
+            "buffer_size": _count(1), "learning_starts": _count(0), "batch_size": _count(1),
+            "tau": _between(0.0, 1.0, open_lo=True), "gamma": _between(0.0, 1.0, open_lo=True),
+            "train_freq": _count(1), "gradient_steps": _count(1), "net_arch": _net_arch, **extra}
+
+
 SCHEMA: dict[str, Any] = {
     "engine": _choice(ENGINES),
+    "algorithm": _choice(tuple(ALGORITHMS)),
+    "residual": {"baseline": _optional(_baseline_spec)},
+    "deterministic_action": _choice(("auto", "expected", "mean")),
+    "lstm": {"hidden_size": _count(1), "layers": _count(1)},
+    "sac": _off_policy(ent_coef=_ent_coef, log_std_init=check_number),
+    "td3": _off_policy(policy_delay=_count(1), target_policy_noise=check_non_negative,
+                       target_noise_clip=check_non_negative, action_noise_std=check_non_negative),
     "env_id": _env_id,
     "env_kwargs": _mapping,
     "num_envs": _count(1),
@@ -210,8 +273,17 @@ PROGRESS_ERRORS = ("attitude_error", "commanded_direction")
 def check_run_config(cfg: Mapping[str, Any]) -> dict[str, Any]:
     """Every section and value of a complete run config (DEFAULTS filled in); the cleaned copy."""
     out = _check_section("", cfg, SCHEMA, OPTIONAL)
+    algo = ALGORITHMS[out["algorithm"]]
+    if out["engine"] not in algo.engines:
+        trains = [name for name, a in ALGORITHMS.items() if out["engine"] in a.engines]
+        raise field_error("algorithm", f"engine {out['engine']!r} trains {trains}", out["algorithm"])
+    if out["asymmetric_critic"] and out["algorithm"] != "ppo":
+        raise field_error("asymmetric_critic", f"only with algorithm 'ppo' (got algorithm {out['algorithm']!r})", True)
+    if out["residual"]["baseline"] is not None and out["engine"] != "sb3":
+        raise field_error("residual.baseline", f"only with engine 'sb3' (got engine {out['engine']!r})",
+                          out["residual"]["baseline"])
     pp = out["ppo"]
-    if pp["batch_size"] > out["num_envs"] * pp["n_steps"]:
+    if algo.section == "ppo" and pp["batch_size"] > out["num_envs"] * pp["n_steps"]:
         raise field_error("ppo.batch_size", f"must be <= num_envs * ppo.n_steps = {out['num_envs'] * pp['n_steps']}",
                           pp["batch_size"])
     for key, value in (("checkpoint_freq", out["checkpoint_freq"]), ("eval.freq", out["eval"]["freq"])):

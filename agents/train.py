@@ -1,10 +1,11 @@
-"""PPO training (stable-baselines3, torch on CPU) from a YAML run config.
+"""Training (stable-baselines3 PPO, RecurrentPPO, SAC, TD3; torch on CPU) from a YAML run config.
 
     slosh-gym train pointing_ppo [--timesteps N] [--output DIR] [--resume CKPT | --overwrite]
 
 The run config (``slosh_gym/configs/training/pointing_ppo.yaml`` documents every field;
 ``agents.run_config`` holds the defaults and the schema) names the env id and its
-task/spacecraft/overrides, the number of envs of the native vector env, PPO hyperparameters,
+task/spacecraft/overrides, the number of envs of the native vector env, the algorithm
+(``agents.algorithms``), its hyperparameters and a residual baseline,
 total timesteps, seed, observation/reward normalisation and the output folder. The output
 folder gets::
 
@@ -51,6 +52,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from agents.algorithms import ALGORITHMS
 from agents.run_config import DEFAULTS, REPO, load_run_config
 from agents.run_files import RunFolder, check_output_folder, clear_run, remove_stale_temporaries, write_text
 
@@ -178,7 +180,12 @@ def _make_vec(cfg: dict[str, Any]):
             self.prev = self._angle(obs)  # the next episode's first state where done
             return obs, (rewards + extra).astype(np.float32), dones, infos
 
-    venv = VecMonitor(make_sb3_vec_env(cfg["env_id"], num_envs=cfg["num_envs"], **cfg["env_kwargs"]))
+    venv = make_sb3_vec_env(cfg["env_id"], num_envs=cfg["num_envs"], **cfg["env_kwargs"])
+    if cfg["residual"]["baseline"] is not None:  # below everything: the baseline acts on every env step
+        from agents.residual import residual_vec_env
+
+        venv = residual_vec_env(venv, cfg["residual"]["baseline"])
+    venv = VecMonitor(venv)
     if int(cfg["action_repeat"]) > 1:
         venv = action_repeat_wrapper(venv, int(cfg["action_repeat"]))
     rs = cfg["reward_shaping"]
@@ -200,41 +207,10 @@ def _normalized(venv: Any, cfg: dict[str, Any], stats_path: Path | None) -> Any:
         return venv
     if nz["obs"] or nz["reward"]:
         return VecNormalize(venv, norm_obs=nz["obs"], norm_reward=nz["reward"], clip_obs=nz["clip_obs"],
-                            clip_reward=nz["clip_reward"], gamma=cfg["ppo"]["gamma"])
+                            clip_reward=nz["clip_reward"], gamma=cfg[ALGORITHMS[cfg["algorithm"]].section]["gamma"])
     return venv
 
 
-def _learning_rate(pp: dict[str, Any]) -> Any:
-    """A constant, or the linear decay to lr_final_fraction of it (SB3 progress_remaining 1 -> 0)."""
-    lr0 = pp["learning_rate"]
-    if pp["lr_schedule"] == "constant":
-        return lr0
-    frac = pp["lr_final_fraction"]
-
-    def lr(progress_remaining: float) -> float:
-        return lr0 * (frac + (1.0 - frac) * progress_remaining)
-    return lr
-
-
-def _new_model(cfg: dict[str, Any], venv: Any, out: Path, verbose: int) -> Any:
-    import torch
-    from stable_baselines3 import PPO
-
-    pp = cfg["ppo"]
-    act = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}[pp["activation"]]
-    policy_kwargs = {"net_arch": list(pp["net_arch"]), "activation_fn": act, "log_std_init": pp["log_std_init"]}
-    policy: Any = "MlpPolicy"
-    if cfg["asymmetric_critic"]:
-        from agents.asymmetric import AsymmetricActorCriticPolicy, privileged_components
-
-        policy = AsymmetricActorCriticPolicy
-        layout = venv.get_attr("model")[0].observation
-        policy_kwargs["privileged"] = privileged_components(layout, int(cfg["observation_history"]))
-    return PPO(policy, venv, learning_rate=_learning_rate(pp), n_steps=pp["n_steps"],
-               batch_size=pp["batch_size"], n_epochs=pp["n_epochs"], gamma=pp["gamma"], gae_lambda=pp["gae_lambda"],
-               clip_range=pp["clip_range"], ent_coef=pp["ent_coef"], vf_coef=pp["vf_coef"],
-               max_grad_norm=pp["max_grad_norm"], target_kl=pp["target_kl"], policy_kwargs=policy_kwargs,
-               seed=cfg["seed"], device="cpu", verbose=verbose, tensorboard_log=str(out / "tb"))
 
 
 def check_resume(resume: str | Path, cfg: dict[str, Any]) -> tuple[Path, Path | None]:
@@ -252,10 +228,11 @@ def check_resume(resume: str | Path, cfg: dict[str, Any]) -> tuple[Path, Path | 
                          f"(normalize.{normalised[0]}: true) but no VecNormalize statistics lie beside the "
                          f"checkpoint ({zip_path.stem.replace('_steps', '')}... _vecnormalize_<steps>_steps.pkl or "
                          "vecnormalize.pkl); resuming would start from fresh statistics")
+    section = ALGORITHMS[cfg["algorithm"]].section
     net_arch = getattr(policy.model.policy, "net_arch", None)
-    wanted = list(cfg["ppo"]["net_arch"])
-    if net_arch is not None and net_arch not in (wanted, {"pi": wanted, "vf": wanted}, dict(pi=wanted, vf=wanted)):
-        raise ValueError(f"--resume {zip_path}: ppo.net_arch: the run config says {wanted}, the checkpoint's "
+    wanted = list(cfg[section]["net_arch"])
+    if net_arch is not None and net_arch not in (wanted, {"pi": wanted, "vf": wanted}, {"pi": wanted, "qf": wanted}):
+        raise ValueError(f"--resume {zip_path}: {section}.net_arch: the run config says {wanted}, the checkpoint's "
                          f"network is {net_arch}; a resumed run keeps its network (train anew for another one)")
     env = make_batch(cfg["env_id"], 1, cfg["env_kwargs"])
     try:
@@ -294,7 +271,7 @@ def _learn(model: Any, steps: int, callbacks: list[Any], progress_bar: bool, res
 
     try:
         model.learn(total_timesteps=max(steps, 0), callback=CallbackList(callbacks), progress_bar=progress_bar,
-                    reset_num_timesteps=not resume, tb_log_name="ppo")
+                    reset_num_timesteps=not resume, tb_log_name=model.__class__.__name__.lower())
     except KeyboardInterrupt:
         print("\ninterrupted: saving final/ and a checkpoint", flush=True)
         return True
@@ -331,7 +308,7 @@ def start_run(cfg: dict[str, Any], out: Path, resume: str | Path | None, overwri
 def train(config: str | Path | dict[str, Any], total_timesteps: int | None = None, output_dir: str | Path | None = None,
           resume: str | Path | None = None, seed: int | None = None, num_envs: int | None = None,
           progress_bar: bool = True, verbose: int = 0, overwrite: bool = False, address: str | None = None) -> Path:
-    """Train PPO from a run config; return the output folder (see the module docstring).
+    """Train the run config's algorithm; return the output folder (see the module docstring).
     ``engine: rllib`` hands over to ``agents.rllib_engine`` (``address``: the Ray cluster to join).
 
     Raises ``ValueError`` (naming the field, file or argument) before writing anything for an
@@ -361,9 +338,9 @@ def train(config: str | Path | dict[str, Any], total_timesteps: int | None = Non
         venv.seed(cfg["seed"])
         venv = _normalized(venv, cfg, stats_path)
         if zip_path is not None:
-            model = load_model(zip_path, env=venv, tensorboard_log=str(out / "tb"))
+            model = load_model(zip_path, cfg["algorithm"], env=venv, tensorboard_log=str(out / "tb"))
         else:
-            model = _new_model(cfg, venv, out, verbose)
+            model = ALGORITHMS[cfg["algorithm"]].build(cfg, venv, out, verbose)
         t_start = time.time()
         report = (lambda text: print(text, flush=True)) if progress_bar or verbose else None
         evaluator = PeriodicEval(cfg, run, t_start, report)

@@ -60,9 +60,11 @@ def test_save_load_round_trip_gives_identical_actions(run):
     obs = rng.uniform(-1, 1, (32, loaded.model.observation_space.shape[0])).astype(np.float32)
     a1 = loaded.act(obs)
     a2 = again.act(obs)
-    a3, _ = model.predict(loaded.normalize(obs), deterministic=True)
     np.testing.assert_array_equal(a1, a2)
-    np.testing.assert_array_equal(a1, np.clip(a3, -1, 1))
+    # the distribution's centre: SB3's own deterministic action, clipped
+    centre = PPOPolicy.load(run / "final", deterministic_action="mean").act(obs)
+    a3, _ = model.predict(loaded.normalize(obs), deterministic=True)
+    np.testing.assert_array_equal(centre, np.clip(a3, -1, 1))
     # evaluation with both copies: identical per-episode metrics
     m1, _ = run_episodes(loaded, "SloshGym/Pointing-v0", SEEDS[:4], _env_kwargs())
     m2, _ = run_episodes(again, "SloshGym/Pointing-v0", SEEDS[:4], _env_kwargs())

@@ -124,6 +124,11 @@ class TaskModel:
         if task.desaturation.enabled and task.action_mode != "wheels":
             raise ValueError(f"task.desaturation.enabled: needs action_mode 'wheels' (got {task.action_mode!r})")
         self.n_action = n_torque + len(agent) + len(self.wheel_names)
+        # each action component's floor, below which its physical command no longer changes: 0 for a
+        # throttle under thruster_action positive (max(a, 0)), -1 otherwise (agents.expected_command)
+        self.command_floor = np.full(self.n_action, -1.0)
+        if task.thruster_action == "positive":
+            self.command_floor[n_torque:n_torque + len(agent)] = 0.0
         self.n_u = int(self.ip[L.IP_N_U])
         self.axis = np.array(sc.thrusters[engine].direction, dtype=float) if engine >= 0 else np.zeros(3)
         self.observation = ObservationLayout(spec.observation(self))

@@ -1,0 +1,129 @@
+"""Deterministic actions without clipping bias: the expected physical command of a Gaussian policy.
+
+A stochastic policy samples ``a = mu + sigma * eps`` (eps ~ N(0, 1) per component); the env clips
+``a`` to [-1, 1] and maps it to a physical command that is linear in the clipped value (torque
+``a * torque_max``; affine throttle ``(a + 1) / 2``) or, for a throttle under
+``thruster_action: positive``, ``max(a, 0)``, i.e. ``clip(a, 0, 1)``. So every component's
+command is linear in ``clip(a, floor, 1)`` with ``floor`` 0 for a positive throttle and -1
+otherwise (``TaskModel.command_floor``).
+
+What training experienced is the expectation of that command over the noise. Returning the
+mean ``clip(mu, floor, 1)`` instead is biased wherever the distribution reaches a bound: a
+throttle whose mean sits at 0 fires half the time in training, never in evaluation. The
+deterministic action here is the component that commands the expected value:
+
+    E[clip(X, lo, hi)] = lo + sigma * (Psi(alpha) - Psi(beta)),  X ~ N(mu, sigma^2),
+    alpha = (mu - lo) / sigma,  beta = (mu - hi) / sigma,  Psi(z) = z Phi(z) + phi(z),
+
+(from E[clip(X, lo, hi)] = lo + integral over [lo, hi] of P(X > t) dt, and Psi' = Phi), with
+Phi, phi the standard normal distribution and density. It lies in [lo, hi], equals
+``clip(mu, lo, hi)`` as sigma -> 0, and is a smooth function of mu.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+SQRT_HALF = math.sqrt(0.5)
+INV_SQRT_2PI = 1.0 / math.sqrt(2.0 * math.pi)
+PANELS = 24  # of the squashed Gaussian's quadrature (16 nodes each): within 1e-9 of scipy quad, std 0.01-5
+
+
+def _psi(z: Any) -> Any:
+    """z Phi(z) + phi(z) for a torch tensor."""
+    import torch
+
+    return z * 0.5 * (1.0 + torch.erf(z * SQRT_HALF)) + INV_SQRT_2PI * torch.exp(-0.5 * z * z)
+
+
+def expected_clip(mean: Any, std: Any, low: Any, high: float = 1.0) -> Any:
+    """E[clip(mean + std * eps, low, high)] per component (torch tensors, std > 0); held inside
+    [low, high] against round-off (Psi's difference in a tail cancels to ~1e-17)."""
+    import torch
+
+    value = low + std * (_psi((mean - low) / std) - _psi((mean - high) / std))
+    return torch.clamp(torch.maximum(value, torch.as_tensor(low, dtype=value.dtype)), max=high)
+
+
+def expected_squashed(mean: Any, std: Any, high: Any, offset: Any, low: Any) -> Any:
+    """E[clip(offset + high tanh(mean + std eps), low, 1)] per component (torch float64 tensors):
+    the clipped command is monotone in eps, ``low`` below z_lo and 1 above z_hi, so
+    E = low Phi(z_lo) + (1 - Phi(z_hi)) + the integral of the unclipped command times phi over
+    [z_lo, z_hi] (composite Gauss-Legendre on a smooth integrand; beyond 9 std, 1e-19, nothing counts)."""
+    import torch
+
+    def crossing(level: Any) -> Any:  # z at which offset + high tanh(mean + std z) = level (+-inf if never)
+        t = (level - offset) / high
+        inside = torch.atanh(torch.clamp(t, -1.0 + 1e-15, 1.0 - 1e-15))
+        z = (inside - mean) / std
+        return torch.where(t <= -1.0, -torch.inf, torch.where(t >= 1.0, torch.inf, z))
+
+    z_lo = torch.clamp(crossing(low), -9.0, 9.0)
+    z_hi = torch.clamp(crossing(torch.ones_like(mean)), -9.0, 9.0)
+    # composite Gauss-Legendre: PANELS equal panels of 16 nodes between z_lo and z_hi
+    nodes, weights = (torch.as_tensor(a, dtype=torch.float64) for a in np.polynomial.legendre.leggauss(16))
+    edges = z_lo[..., None] + (z_hi - z_lo)[..., None] * torch.linspace(0.0, 1.0, PANELS + 1, dtype=torch.float64)
+    half = 0.5 * (edges[..., 1:] - edges[..., :-1])
+    z = (0.5 * (edges[..., 1:] + edges[..., :-1]))[..., None] + half[..., None] * nodes
+    m, sd, h, b = (t[..., None, None] for t in (mean, std, high, offset))
+    inner = b + h * torch.tanh(m + sd * z)
+    integral = (half * (weights * inner * INV_SQRT_2PI * torch.exp(-0.5 * z * z)).sum(-1)).sum(-1)
+    value = low * torch.special.ndtr(z_lo) + (1.0 - torch.special.ndtr(z_hi)) + integral
+    return torch.clamp(torch.maximum(value, low), max=1.0)
+
+
+def command(decision: Any, offset: np.ndarray | float, floor: np.ndarray, expected: bool = True) -> np.ndarray:
+    """The env action (float32, in [-1, 1]) of an ``agents.algorithms.Decision`` added to ``offset``
+    (a residual policy's baseline action, else 0): the sample, the expected command (``expected``)
+    or the distribution's centre (clipped)."""
+    import torch
+
+    from agents.algorithms import GAUSSIAN, SQUASHED
+
+    offset = np.broadcast_to(np.asarray(offset, dtype=np.float64), decision.mean.shape)
+    if decision.sample is not None:
+        return np.clip(offset + decision.sample, -1.0, 1.0).astype(np.float32)
+    if not expected or decision.kind not in (GAUSSIAN, SQUASHED):
+        centre = decision.high * np.tanh(decision.mean) if decision.kind == SQUASHED else decision.mean
+        return np.clip(offset + centre, -1.0, 1.0).astype(np.float32)
+    t = {k: torch.tensor(np.broadcast_to(v, decision.mean.shape), dtype=torch.float64) for k, v in
+         (("mean", decision.mean), ("std", decision.std), ("offset", offset), ("low", floor),
+          ("high", 1.0 if decision.high is None else decision.high))}
+    if decision.kind == GAUSSIAN:
+        value = expected_clip(t["offset"] + t["mean"], t["std"], t["low"])
+    else:
+        value = expected_squashed(t["mean"], t["std"], t["high"], t["offset"], t["low"])
+    return value.numpy().astype(np.float32)
+
+
+def echoes_throttles(env: Any, n_action: int) -> bool:
+    """Whether ``env`` observes its previous action (``previous_action``) while some component is a
+    throttle with floor 0: its expected command (>= 0) would then be echoed back where training
+    only saw clipped samples (mostly < 0 for a closed throttle), outside the policy's experience."""
+    model = getattr(getattr(env, "unwrapped", env), "model", None) if env is not None else None
+    names = getattr(getattr(model, "observation", None), "names", ())
+    return "previous_action" in names and bool((command_floor(env, n_action) == 0.0).any())
+
+
+def resolve(mode: str, env: Any, n_action: int) -> str:
+    """``expected`` or ``mean`` for a ``deterministic_action`` mode: ``auto`` is ``expected`` unless
+    the env ``echoes_throttles``."""
+    if mode != "auto":
+        return mode
+    return "mean" if echoes_throttles(env, n_action) else "expected"
+
+
+def command_floor(env: Any, n_action: int) -> np.ndarray:
+    """Each action component's floor (see the module docstring) for ``env`` (a single env, a
+    native vector env or anything with a ``model``); -1 for every component when ``env`` does
+    not say (``None``, or an env without a task model)."""
+    model = getattr(getattr(env, "unwrapped", env), "model", None) if env is not None else None
+    floor = getattr(model, "command_floor", None)
+    if floor is None:
+        return np.full(n_action, -1.0)
+    if floor.shape != (n_action,):
+        raise ValueError(f"env: its action has {floor.shape[0]} components, the policy's {n_action}")
+    return floor
