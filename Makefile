@@ -13,7 +13,7 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --upgrade --quiet pip
 	# the CPU build of torch (a plain range would pull a multi-GB CUDA build)
 	$(PY) -m pip install --quiet "torch==2.13.0"
-	$(PY) -m pip install --quiet -e ".[train,validate,onnx,render,zoo,dev]"
+	$(PY) -m pip install --quiet -e ".[train,benchmark,validate,onnx,render,zoo,dev]"
 	rm -f $(VENV)/.installed-*
 	touch $(STAMP)
 

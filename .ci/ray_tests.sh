@@ -13,7 +13,7 @@ if [ ! -f "$STAMP" ]; then
     "$VENV/bin/python" -m pip install --upgrade --quiet pip
     # the CPU build of torch, as in the Makefile
     "$VENV/bin/python" -m pip install --quiet "torch==2.13.0"
-    "$VENV/bin/python" -m pip install --quiet -e ".[ray,dev]"
+    "$VENV/bin/python" -m pip install --quiet -e ".[ray,benchmark,dev]"
     rm -f "$VENV"/.installed-*
     touch "$STAMP"
 fi

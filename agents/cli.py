@@ -282,6 +282,12 @@ def main_demo(argv: list[str] | None = None) -> int:
     return demo(argv)
 
 
+def main_benchmark(argv: list[str] | None = None) -> int:
+    from agents.benchmark import main_benchmark as benchmark
+
+    return benchmark(argv)
+
+
 def main_export_onnx(argv: list[str] | None = None) -> int:
     from agents.onnx_export import main_export
 
@@ -291,7 +297,7 @@ def main_export_onnx(argv: list[str] | None = None) -> int:
 # the extra that brings a missing top-level module (pyproject.toml's optional dependencies)
 EXTRA_OF_MODULE = {"onnx": "onnx", "onnxruntime": "onnx", "ray": "ray", "stable_baselines3": "train", "torch": "train",
                    "tensorboard": "train", "rich": "train", "Basilisk": "validate", "moviepy": "render",
-                   "rl_zoo3": "zoo"}
+                   "rl_zoo3": "zoo", "sb3_contrib": "train", "rliable": "benchmark"}
 
 
 def missing_extra(exc: ImportError) -> str:
@@ -309,8 +315,10 @@ COMMANDS = {
     "simulate": (main_simulate, "integrate a spacecraft config; energy/momentum drift, mass properties, plots"),
     "envelope": (main_envelope, "the RCS torque envelope of a spacecraft per axis, as the allocator reaches it"),
     "validate": (main_validate, "cross-check the physics against Basilisk (needs the 'validate' extra)"),
-    "train": (main_train, "train a PPO controller from a YAML run config"),
+    "train": (main_train, "train a controller (PPO, RecurrentPPO, SAC, TD3; residual) from a YAML run config"),
     "sweep": (main_sweep, "Ray Tune sweep over run-config fields x seeds: mean and 95 % CI per configuration"),
+    "benchmark": (main_benchmark, "algorithms x tasks x seeds against classical control: normalised scores "
+                                  "(rliable)"),
     "evaluate": (main_evaluate, "seeded evaluation of policies: metrics tables and plots"),
     "rollout": (main_rollout, "run and plot single episodes of a policy"),
     "export-onnx": (main_export_onnx, "a trained PPO policy as one ONNX file (needs the 'onnx' extra)"),

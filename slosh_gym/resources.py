@@ -19,7 +19,7 @@ from slosh_gym.yaml_loader import load_file
 if TYPE_CHECKING:
     from importlib.resources.abc import Traversable
 
-CONFIG_KINDS = ("spacecraft", "tasks", "training", "baselines", "sweeps", "zoo")
+CONFIG_KINDS = ("spacecraft", "tasks", "training", "baselines", "sweeps", "benchmarks", "zoo")
 
 
 def config_root() -> Traversable:

@@ -35,6 +35,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 import yaml
 
@@ -226,6 +227,29 @@ def test_sweep_trains_rllib_trials_on_the_cluster(cluster: str, tmp_path: Path) 
     assert info["ray"]["address"] == cluster and info["timesteps"] == 512  # RLlib in the trial: the cluster
     assert (trial / "best" / "rl_module").is_dir()
     assert json.loads((trial / "result.json").read_text())["metrics"]["episodes"] == 2
+
+
+def test_the_benchmark_trains_its_arms_by_sweep_on_the_cluster_and_resumes_without_retraining(
+        cluster: str, tmp_path: Path) -> None:
+    from agents.benchmark import run_benchmark
+
+    sweep = {"base": "test_tiny", "parameters": {"algorithm": ["ppo", "sac"]}, "seeds": 1,
+             "evaluation": {"episodes": 2}, "overrides": {
+                 "total_timesteps": 1_024, "num_envs": 8, "eval": {"freq": 0}, "ppo": {"n_steps": 32, "batch_size": 64},
+                 "sac": {"learning_starts": 256, "buffer_size": 4_096, "batch_size": 64, "net_arch": [32, 32]}}}
+    bench = {"name": "ray", "tasks": {"easy": {"sweep": str(write_yaml(tmp_path / "sweep.yaml", sweep)),
+                                               "reference": "baseline:mrp_pd"}},
+             "evaluation": {"episodes": 4, "seed": 60_000}, "bootstrap_reps": 100}
+    out = run_benchmark(bench, tmp_path / "bench", address=cluster)
+    saved = json.loads((out / "benchmark.json").read_text())
+    assert sorted(saved["scores"]) == ["algorithm=ppo", "algorithm=sac"]
+    assert all(np.isfinite(v).all() and np.shape(v) == (1, 1) for v in saved["scores"].values())
+    assert "| algorithm=sac | 1 (pilot) |" in (out / "benchmark.md").read_text()
+    trained = {p: p.stat().st_mtime_ns for p in (out / "tasks" / "easy" / "trials").glob("*/final/model.zip")}
+    assert len(trained) == 2
+    again = run_benchmark(bench, tmp_path / "bench", address=cluster)  # resumes the finished sweep
+    assert {p: p.stat().st_mtime_ns for p in (again / "tasks" / "easy" / "trials").glob("*/final/model.zip")} == trained
+    assert json.loads((again / "benchmark.json").read_text())["scores"] == saved["scores"]
 
 
 def test_sweep_refuses_an_address_nothing_answers_before_starting(tmp_path: Path) -> None:
