@@ -185,6 +185,11 @@ class MRPFeedback(Policy):
             for i in range(n):
                 B = rcs_torque_matrix(self.agent_thrusters, self._com(None if single else i))
                 action[i, self.n_torque:] = model.thruster_actions(allocate(B, L[i], self.propellant_rates))
+        elif self.mode == "rcs_torque":  # the env allocates the torque to the RCS, as use_thrusters does here
+            limit = g["thruster_max_torque"] or g["max_torque"] or float(model.rcs_torque_scale.max())
+            L = self.torque(o, limit)
+            peak = np.abs(L / model.rcs_torque_scale).max(axis=1, keepdims=True)  # into the action box, direction kept
+            action[:] = L / model.rcs_torque_scale / np.maximum(peak, 1.0)
         else:
             limit = g["max_torque"] or self.nominal_max_torque
             L = self.torque(o, limit)

@@ -78,7 +78,7 @@ class ZeroPolicy(Policy):
     def act(self, obs: np.ndarray, env: Any) -> np.ndarray:
         model = getattr(env, "unwrapped", env).model
         action = np.zeros(model.n_action, dtype=np.float32)
-        action[model.n_torque:model.n_torque + len(model.agent_thr)] = model.thruster_actions(0.0)
+        action[model.n_torque:model.n_torque + model.n_thruster_actions] = model.thruster_actions(0.0)
         return np.tile(action, (np.shape(obs)[0], 1)) if np.ndim(obs) == 2 else action
 
 

@@ -23,6 +23,7 @@ ENVIRONMENTS = {
     "SloshGym/Burn-v0": ("burn:BurnEnv", "burn:BurnVectorEnv", 1000),
     "SloshGym/Burn-v1": ("burn:BurnV1Env", "burn:BurnV1VectorEnv", 1000),
     "SloshGym/ThrustSteering-v0": ("steering:ThrustSteeringEnv", "steering:ThrustSteeringVectorEnv", 1000),
+    "SloshGym/ThrustSteering-v1": ("steering:ThrustSteeringV1Env", "steering:ThrustSteeringV1VectorEnv", 1000),
     "SloshGym/PitchProgram-v0": ("pitch_program:PitchProgramEnv", "pitch_program:PitchProgramVectorEnv", 1000),
 }
 

@@ -21,8 +21,9 @@ solve with the result scaled down, as before, reached only the single thrusters'
 (for ``kick_stage`` 79 N m in pitch where its couples give 144 N m).
 
 ``torque_envelope`` reports the attainable torque per axis and sense. The classical baselines
-(``agents.baselines``) allocate their torque commands with ``allocate``; the environments'
-momentum desaturation (``slosh_gym.envs.desaturation``) builds its couples with ``nnls``.
+(``agents.baselines``) allocate their torque commands with ``allocate``, and the environments'
+``rcs_torque`` action mode with the same compiled solver (``slosh_gym.envs.kernels.allocate_rcs``);
+their momentum desaturation (``slosh_gym.envs.desaturation``) builds its couples with ``nnls``.
 """
 
 from __future__ import annotations
@@ -183,7 +184,14 @@ def _simplex(AT: np.ndarray, b: np.ndarray, c: np.ndarray, lo: np.ndarray, hi: n
 
 
 @jit
-def _allocate(W: np.ndarray, command: np.ndarray, cost: np.ndarray, max_iter: int) -> tuple[np.ndarray, float, int]:
+def iterations(m: int, n: int) -> int:
+    """The simplex's iteration limit for m rows and n thrusters (each programme)."""
+    return 50 * (n + 2 * m + 1)
+
+
+@jit
+def allocate_compiled(W: np.ndarray, command: np.ndarray, cost: np.ndarray, max_iter: int
+                      ) -> tuple[np.ndarray, float, int]:
     """Throttles u, scale s and status of the two programmes of the module doc (normalised
     inside: W and the command by the largest |W|, the cost by its largest entry)."""
     m, n = W.shape
@@ -246,7 +254,7 @@ def allocate_scaled(W: np.ndarray, command: np.ndarray, cost: np.ndarray | None 
         raise ValueError(f"allocate: cost must be {n} finite non-negative values (got {cost!r})")
     if n == 0:
         return np.zeros(0), float(not command.any())
-    u, s, status = _allocate(W, command, cost, 50 * (n + 2 * W.shape[0] + 1))
+    u, s, status = allocate_compiled(W, command, cost, iterations(W.shape[0], n))
     if status:
         raise RuntimeError(f"allocate: simplex stopped at its {_STATUS[status]} (W {W.shape})")
     return u, s

@@ -21,9 +21,11 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from slosh_gym.allocation import propellant_rates, rcs_force_matrix, torque_envelope
 from slosh_gym.config import SpacecraftConfig, check_real_array
 from slosh_gym.dynamics import layout as L
 from slosh_gym.dynamics import pendulum
+from slosh_gym.dynamics.equations import mass_properties
 from slosh_gym.dynamics.integrator import OK, rk4_run
 from slosh_gym.dynamics.registry import PENDULUM, REACTION_WHEEL
 from slosh_gym.envs import kernels as K
@@ -31,7 +33,7 @@ from slosh_gym.envs.desaturation import write_constants as write_desaturation
 from slosh_gym.envs.guards import require_reset, seed_value
 from slosh_gym.envs.observation import Entry, ObservationLayout
 from slosh_gym.envs.randomization import Randomizer
-from slosh_gym.envs.task import MAX_WHEELS, TaskConfig, load_task_config
+from slosh_gym.envs.task import MAX_RCS_THRUSTERS, MAX_WHEELS, TaskConfig, load_task_config
 from slosh_gym.spacecraft import (
     TANK_FED_TYPES,
     DynamicsDivergedError,
@@ -105,7 +107,7 @@ class TaskModel:
                                  f"(got {task.burn.engine!r})")
             engine = names.index(task.burn.engine)
         agent = []
-        if task.action_mode in ("thrusters", "both"):
+        if task.action_mode in ("thrusters", "both", "rcs_torque"):
             agent = [k for k, n in enumerate(names) if fnmatch.fnmatchcase(n, task.thrusters)]
             if not agent:
                 raise ValueError(f"task.thrusters: must match a thruster of {sc.name!r} {names} "
@@ -123,12 +125,28 @@ class TaskModel:
                              f"(it has {len(self.wheel_names)})")
         if task.desaturation.enabled and task.action_mode != "wheels":
             raise ValueError(f"task.desaturation.enabled: needs action_mode 'wheels' (got {task.action_mode!r})")
-        self.n_action = n_torque + len(agent) + len(self.wheel_names)
+        if task.action_mode == "rcs_torque" and len(agent) > MAX_RCS_THRUSTERS:
+            raise ValueError(f"task.thrusters: action_mode 'rcs_torque' allocates to at most {MAX_RCS_THRUSTERS} "
+                             f"thrusters (matched {len(agent)})")
+        # throttles that are action components (rcs_torque: the env allocates them)
+        self.n_thruster_actions = 0 if task.action_mode == "rcs_torque" else len(agent)
+        self.n_action = n_torque + self.n_thruster_actions + len(self.wheel_names)
         # each action component's floor, below which its physical command no longer changes: 0 for a
         # throttle under thruster_action positive (max(a, 0)), -1 otherwise (agents.expected_command)
         self.command_floor = np.full(self.n_action, -1.0)
         if task.thruster_action == "positive":
-            self.command_floor[n_torque:n_torque + len(agent)] = 0.0
+            self.command_floor[n_torque:n_torque + self.n_thruster_actions] = 0.0
+        # rcs_torque: the torque of action 1 per body axis, rcs_torque_fraction of the RCS's pure-torque
+        # authority about the nominal centre of mass (slosh_gym.allocation.torque_envelope, the smaller sense)
+        self.rcs_torque_scale = np.zeros(3)
+        if task.action_mode == "rcs_torque":
+            mp = np.zeros(13)
+            mass_properties(self.p0, self.ip, self.x0, mp)
+            envelope = torque_envelope([sc.thrusters[k] for k in agent], mp[1:4], pure=True)
+            self.rcs_torque_scale = task.rcs_torque_fraction * np.abs(envelope).min(axis=1)
+            if not (self.rcs_torque_scale > 0.0).all():
+                raise ValueError(f"task.thrusters: action_mode 'rcs_torque' needs thrusters that give a pure torque "
+                                 f"about every body axis (their envelope: {self.rcs_torque_scale.tolist()} N m)")
         self.n_u = int(self.ip[L.IP_N_U])
         self.axis = np.array(sc.thrusters[engine].direction, dtype=float) if engine >= 0 else np.zeros(3)
         self.observation = ObservationLayout(spec.observation(self))
@@ -171,6 +189,14 @@ class TaskModel:
         tc["dry_ends"] = task.action_mode == "thrusters"
         tc["engine"] = self.engine
         tc["n_wheels"] = len(self.wheel_names)
+        tc["n_thr_action"] = self.n_thruster_actions
+        if task.action_mode == "rcs_torque":
+            thrusters = [self.spacecraft_config.thrusters[k] for k in self.agent_thr]
+            tc["rcs_torque"] = 1
+            tc["rcs_scale"] = self.rcs_torque_scale
+            tc["rcs_r"][0, :len(thrusters)] = [t.r_ThB_B for t in thrusters]
+            tc["rcs_f"][0, :len(thrusters)] = rcs_force_matrix(thrusters).T
+            tc["rcs_cost"][0, :len(thrusters)] = propellant_rates(thrusters)
         if self.wheel_names:
             for k, wheel in enumerate(self.spacecraft_config.reaction_wheels):
                 tc["wheel_u"][0, k] = L.table(self.ip, REACTION_WHEEL)[k, L.ROW_U]
@@ -314,6 +340,9 @@ class SloshEnv(gym.Env[np.ndarray, np.ndarray]):
             raise ValueError(f"action: must be finite (got {act.tolist()})")
         if self.task.desaturation.enabled:  # no compiled call per step when the option is off
             K.desaturate(sc.p, sc.ip, sc.x, sc.u, self._ep[0], m.constants)
+        if self.task.action_mode == "rcs_torque" and K.allocate_rcs(sc.p, sc.ip, sc.x, sc.u, self._a, m.agent_thr,
+                                                                     m.constants):
+            raise RuntimeError(f"after t={sc.time:.3f} s: the RCS allocation stopped at its iteration limit")
         if rk4_run(sc.p, sc.ip, sc.x, sc.u, self._dt, self._substeps, sc.scratch) != OK:
             raise DynamicsDivergedError(f"state became non-finite after t={sc.time:.3f} s; reset the env "
                                         f"(integrator_dt={self._dt} may be too large)")

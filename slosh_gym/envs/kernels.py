@@ -35,10 +35,12 @@ from pathlib import Path
 import numba as nb
 import numpy as np
 
+from slosh_gym.allocation import allocate_compiled
+from slosh_gym.allocation import iterations as allocation_iterations
 from slosh_gym.dynamics import pendulum, thruster
 from slosh_gym.dynamics import vec3 as v
 from slosh_gym.dynamics._cache_guard import CORE_DIR, drop_stale_cache
-from slosh_gym.dynamics.equations import energy_momentum, propellant_flows
+from slosh_gym.dynamics.equations import energy_momentum, mass_properties, propellant_flows
 from slosh_gym.dynamics.integrator import all_finite
 from slosh_gym.dynamics.jit import inline, jit, pjit
 from slosh_gym.dynamics.layout import (
@@ -58,10 +60,11 @@ from slosh_gym.dynamics.pendulum import P_PEND_D
 from slosh_gym.dynamics.reaction_wheel import P_RW_AXIS, P_RW_JS, P_RW_OMEGA_MAX, X_RW_OMEGA
 from slosh_gym.dynamics.registry import PENDULUM, REACTION_WHEEL, TANK, THRUSTER
 from slosh_gym.dynamics.tank import P_TANK_CAPACITY
-from slosh_gym.envs.task import MAX_DESATURATION_THRUSTERS, MAX_MANOEUVRES, MAX_WHEELS
+from slosh_gym.envs.task import MAX_DESATURATION_THRUSTERS, MAX_MANOEUVRES, MAX_RCS_THRUSTERS, MAX_WHEELS
 
-# the kernels inline the core: their cache is dropped when the envs' or the core's source changes
-drop_stale_cache(Path(__file__).resolve().parent, CORE_DIR.glob("*.py"), "envs")
+# the kernels inline the core and call the allocator: their cache is dropped when the envs', the core's
+# or the allocator's source changes
+drop_stale_cache(Path(__file__).resolve().parent, [*CORE_DIR.glob("*.py"), CORE_DIR.parent / "allocation.py"], "envs")
 if "NUMBA_THREADING_LAYER" not in os.environ:
     nb.config.THREADING_LAYER = "workqueue"
 
@@ -129,6 +132,13 @@ TASK = np.dtype([
     ("desat_couple_torque", np.float64, 6),  # [N m] that couple's torque about its axis
     ("desat_torque", np.float64, (3, MAX_DESATURATION_THRUSTERS)),  # [N m] each thruster's at full throttle
     ("wheel_pinv", np.float64, (MAX_WHEELS, 3)),  # G^+ of the spin axes
+    # rcs_torque action mode: the torque action a_i * rcs_scale_i allocated to the agent's thrusters
+    ("n_thr_action", np.int64),  # action components that are throttles (after the torques)
+    ("rcs_torque", np.int64),  # 1: the torque action is allocated to the agent's thrusters
+    ("rcs_scale", np.float64, 3),  # [N m] torque of action 1 per body axis
+    ("rcs_r", np.float64, (MAX_RCS_THRUSTERS, 3)),  # [m] agent thruster k's position in B (nominal)
+    ("rcs_f", np.float64, (MAX_RCS_THRUSTERS, 3)),  # [N] its force at full throttle in B (nominal)
+    ("rcs_cost", np.float64, MAX_RCS_THRUSTERS),  # [kg/s] its propellant flow at full throttle (nominal)
     *((f"o_{name}", np.int64) for name in OBSERVABLES),  # offset of the entry in obs, -1: not observed
 ])
 
@@ -271,15 +281,45 @@ def apply_action(action, a, u, ep, agent_thr, tc):
     for k in range(action.shape[0]):
         a[k] = clip(action[k], -1.0, 1.0)
     nq = t.n_torque
-    for i in range(nq):
-        u[U_TORQUE_B + i] = a[i] * ep.torque_max[i]
-    for k in range(agent_thr.shape[0]):
+    if t.rcs_torque == 0:  # rcs_torque: allocate_rcs turns the torque action into throttles
+        for i in range(nq):
+            u[U_TORQUE_B + i] = a[i] * ep.torque_max[i]
+    for k in range(t.n_thr_action):
         u[U_THROTTLE + agent_thr[k]] = throttle(t, a[nq + k])
-    o = nq + agent_thr.shape[0]
+    o = nq + t.n_thr_action
     for k in range(t.n_wheels):
         u[t.wheel_u[k]] = a[o + k] * t.wheel_torque_max[k]
     ep.step += 1.0
     return True
+
+
+@jit
+def allocate_rcs(p, ip, x, u, a, agent_thr, tc):
+    """rcs_torque action mode, after apply_action: the torque command L_i = a_i * rcs_scale_i
+    allocated to the agent's thrusters about the current centre of mass by
+    ``slosh_gym.allocation`` (the classical baselines' allocator: met exactly inside the RCS
+    envelope, scaled down with its direction kept outside it, least propellant), from their
+    nominal positions, forces and flows; the throttles into u. Returns the allocator's status
+    (0: optimal)."""
+    t = tc[0]
+    if t.rcs_torque == 0:
+        return 0
+    mp = np.empty(13)
+    mass_properties(p, ip, x, mp)
+    r_c = v.load3(mp, 1)
+    n = agent_thr.shape[0]
+    W = np.empty((3, n))
+    for k in range(n):
+        col = v.cross(v.sub(v.load3(t.rcs_r[k], 0), r_c), v.load3(t.rcs_f[k], 0))
+        for i in range(3):
+            W[i, k] = col[i]
+    command = np.empty(3)
+    for i in range(3):
+        command[i] = a[i] * t.rcs_scale[i]
+    thr, _, status = allocate_compiled(W, command, t.rcs_cost[:n], allocation_iterations(3, n))
+    for k in range(n):
+        u[U_THROTTLE + agent_thr[k]] = thr[k]
+    return status
 
 
 @jit
@@ -416,7 +456,8 @@ def effort_propellant(t, p, ip, u, a, agent_thr):
     commanded = 0.0
     for k in range(agent_thr.shape[0]):
         th = u[U_THROTTLE + agent_thr[k]]
-        effort += th * th
+        if k < t.n_thr_action:  # the throttles that are action components (not allocated ones)
+            effort += th * th
         commanded += thruster.flow(p, p_of(ip, THRUSTER, agent_thr[k]), th) * t.period
     return effort / a.shape[0], commanded
 
@@ -513,6 +554,15 @@ def apply_action_batch(actions, A, U, EP, agent_thr, tc):
     for e in range(actions.shape[0]):
         apply_action(actions[e], A[e], U[e], EP[e], agent_thr, tc)
     return -1
+
+
+@jit
+def allocate_rcs_batch(P, ip, X, U, A, agent_thr, tc):
+    """allocate_rcs for every row; the largest status."""
+    status = 0
+    for e in range(X.shape[0]):
+        status = max(status, allocate_rcs(P[e], ip, X[e], U[e], A[e], agent_thr, tc))
+    return status
 
 
 @jit

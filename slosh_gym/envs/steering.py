@@ -1,7 +1,9 @@
-"""SloshGym/ThrustSteering-v0: steer the thrust axis through commanded direction steps while
-the main engine fires and the propellant sloshes."""
+"""SloshGym/ThrustSteering-v0 and -v1: steer the thrust axis through commanded direction steps
+while the main engine fires and the propellant sloshes (v1: torque actions allocated to the RCS)."""
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 from slosh_gym.envs import burn, kernels
 from slosh_gym.envs.core import DIAGNOSTICS, SloshEnv, TaskSpec
@@ -10,6 +12,7 @@ from slosh_gym.envs.vector import SloshVectorEnv
 SPEC = TaskSpec(env_id="SloshGym/ThrustSteering-v0", default_task="thrust_steering", target=kernels.THRUST_AXIS,
                 burn=True, steering=True, observation=burn.observation,
                 diagnostics=(*DIAGNOSTICS, "delta_v_achieved", "manoeuvre"))
+SPEC_V1 = replace(SPEC, env_id="SloshGym/ThrustSteering-v1", default_task="thrust_steering_v1")
 
 
 class ThrustSteeringEnv(SloshEnv):
@@ -123,12 +126,59 @@ class ThrustSteeringEnv(SloshEnv):
     ## Version History
 
     * v0: Initial version.
+    * v1: `ThrustSteeringV1Env`, the agent commands a body torque that the env allocates to the RCS.
     """
 
     task_spec = SPEC
+
+
+class ThrustSteeringV1Env(ThrustSteeringEnv):
+    """
+    ## Description
+
+    `ThrustSteering-v0`'s task (the same vehicle, burn, manoeuvres, reward, starting state and
+    randomisation), with the action a body torque instead of twelve throttles: the env
+    allocates it to the RCS as flight software does, so a policy learns attitude control, not
+    thruster allocation.
+
+    ## Action Space
+
+    `Box(-1, 1, (3,), float32)` (`action_mode: rcs_torque`): the torque command
+    L_i = a_i * s_i about body axis i, with s a share (`rcs_torque_fraction`, default 0.55) of the
+    RCS's pure-torque authority about the nominal centre of mass (the couples' (144, 144, 64) N m
+    for `kick_stage`), so s = (79.2, 79.2, 35.2) N m (`env.unwrapped.model.rcs_torque_scale`): the
+    torque limit of the classical baseline's search (`mrp_pd_ff`, 79 N m; 110 and 140 N m trip
+    the rate limit). Each step the env allocates L to the thrusters (`task.thrusters`) about the
+    current centre of mass with the classical baselines' allocator (`slosh_gym.allocation`, the
+    compiled `slosh_gym.envs.kernels.allocate_rcs`): met exactly inside the envelope, scaled
+    down with its direction kept outside it, at least propellant, from the thrusters' nominal
+    positions, thrust and flow (a randomised thrust scale makes the delivered torque differ,
+    as on a real vehicle). The propellant is real: the allocated throttles drain the tank.
+
+    ## Observation Space
+
+    As v0, with `previous_action` the previous torque action (3 components), so 11 components.
+
+    ## Rewards
+
+    As v0; the effort term e is the mean of the squared torque actions (the throttles' cost is
+    the propellant term).
+
+    ## Version History
+
+    * v1: Initial version (torque actions allocated to the RCS).
+    """
+
+    task_spec = SPEC_V1
 
 
 class ThrustSteeringVectorEnv(SloshVectorEnv):
     """N ``ThrustSteeringEnv`` spacecraft in one batch (``gym.make_vec("SloshGym/ThrustSteering-v0")``)."""
 
     task_spec = SPEC
+
+
+class ThrustSteeringV1VectorEnv(SloshVectorEnv):
+    """N ``ThrustSteeringV1Env`` spacecraft in one batch (``gym.make_vec("SloshGym/ThrustSteering-v1")``)."""
+
+    task_spec = SPEC_V1

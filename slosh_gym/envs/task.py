@@ -32,11 +32,13 @@ from slosh_gym.config import (
 )
 from slosh_gym.resources import read_config
 
-ACTION_MODES = ("torque", "thrusters", "both", "wheels")  # wheels: one motor torque per reaction wheel
+# wheels: one motor torque per reaction wheel; rcs_torque: a body torque the env allocates to the RCS
+ACTION_MODES = ("torque", "thrusters", "both", "wheels", "rcs_torque")
 THRUSTER_ACTIONS = ("positive", "affine")  # throttle = max(a, 0) | (a + 1) / 2
 MAX_MANOEUVRES = 8
 MAX_WHEELS = 8  # reaction wheels an agent can command
 MAX_DESATURATION_THRUSTERS = 16  # RCS thrusters the momentum desaturation can fire
+MAX_RCS_THRUSTERS = 24  # RCS thrusters the rcs_torque action mode allocates to
 Range = tuple[float, float]
 
 
@@ -123,6 +125,7 @@ class TaskConfig:
     action_mode: str  # one of ACTION_MODES
     max_torque: float  # [N m] per body axis, before randomisation
     thrusters: str  # glob pattern (fnmatch) of the thruster names the agent throttles
+    rcs_torque_fraction: float  # in (0, 1]: rcs_torque's torque of action 1, a share of the RCS's pure-torque authority
     thruster_action: str  # one of THRUSTER_ACTIONS: how a thruster's action becomes its throttle
     control_period: float  # [s] per env step
     integrator_dt: float  # [s] RK4 step; control_period is a whole multiple of it
@@ -192,6 +195,14 @@ def load_task_config(
 
 # --------------------------------------------------------------------------------------------
 # validation
+
+
+def _share(path: str, value: Any) -> float:
+    """A share in (0, 1]."""
+    value = check_number(path, value)
+    if not 0.0 < value <= 1.0:
+        raise field_error(path, "must lie in (0, 1]", value)
+    return value
 
 
 def _between(path: str, value: Any, lo: float, hi: float) -> float:
@@ -268,9 +279,7 @@ def _parse_desaturation(d: Any) -> DesaturationConfig:
     stop = check_number(p + "stop_fraction", d["stop_fraction"])
     if not 0.0 <= stop < start:
         raise field_error(p + "stop_fraction", f"must lie in [0, start_fraction) = [0, {start})", stop)
-    share = check_number(p + "wheel_torque_fraction", d["wheel_torque_fraction"])
-    if not 0.0 < share <= 1.0:
-        raise field_error(p + "wheel_torque_fraction", "must lie in (0, 1]", share)
+    share = _share(p + "wheel_torque_fraction", d["wheel_torque_fraction"])
     return DesaturationConfig(enabled=check_bool(p + "enabled", d["enabled"]), thrusters=d["thrusters"],
                               start_fraction=start, stop_fraction=stop, gain=check_positive(p + "gain", d["gain"]),
                               wheel_torque_fraction=share)
@@ -347,6 +356,7 @@ def parse(data: Mapping[str, Any]) -> TaskConfig:
         action_mode=mode,
         max_torque=check_positive("task.max_torque", d["max_torque"]),
         thrusters=d["thrusters"],
+        rcs_torque_fraction=_share("task.rcs_torque_fraction", d["rcs_torque_fraction"]),
         thruster_action=d["thruster_action"],
         control_period=period,
         integrator_dt=dt,

@@ -178,6 +178,9 @@ class SloshVectorEnv(VectorEnv):
             raise ValueError(f"actions[{bad}]: must be finite (got {act[bad].tolist()})")
         if self.task.desaturation.enabled:  # no compiled call per step when the option is off
             K.desaturate_batch(self.P, m.ip, self.X, self.U, self.EP, m.constants)
+        if self.task.action_mode == "rcs_torque" and K.allocate_rcs_batch(self.P, m.ip, self.X, self.U, self.A,
+                                                                           m.agent_thr, m.constants):
+            raise RuntimeError("the RCS allocation of a sub-env stopped at its iteration limit")
         self._advance_all(self.P, m.ip, self.X, self.U, self.task.integrator_dt, self.task.substeps, self._status,
                           self._scratch)
         # NEXT_STEP: the sub-envs that ended last step start their next episode instead

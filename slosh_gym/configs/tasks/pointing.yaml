@@ -3,9 +3,10 @@
 name: pointing
 base: null
 spacecraft: geo_sat_2000kg          # preset name, YAML path or dict (slosh_gym/configs/spacecraft/)
-action_mode: torque                 # torque | thrusters | both
+action_mode: torque                 # torque | thrusters | both | wheels | rcs_torque (a torque the env allocates to the RCS)
 max_torque: 2.0                     # N m per body axis (torque modes)
 thrusters: "rcs_*"                  # glob of the thruster names the agent throttles (thruster modes)
+rcs_torque_fraction: 1.0            # rcs_torque: torque of action 1 = this share of the RCS's pure-torque authority
 thruster_action: affine             # throttle = (a + 1) / 2 (affine, -1 is off) | max(a, 0) (positive, 0 is off)
 control_period: 0.2                 # s per env step; inputs are held over it
 integrator_dt: 0.2                  # s per RK4 step; control_period must be a whole multiple

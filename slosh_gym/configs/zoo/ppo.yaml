@@ -4,8 +4,8 @@
 # training-only reward shaping, so expect slower learning than `slosh-gym train`. README:
 #   python -m rl_zoo3.train --algo ppo --env SloshGym/Pointing-v0 --gym-packages slosh_gym --conf-file agents.zoo
 # The v1 envs (same dynamics, positive thruster action, other reward terms) share their v0's
-# settings; ThrustSteering-v0 and PitchProgram-v0 (the kick stage; no tuned run config of their own yet)
-# start from Burn-v0's.
+# settings; ThrustSteering-v0/-v1 and PitchProgram-v0 (the kick stage; no tuned run config of their own
+# the Zoo can express) start from Burn-v0's.
 SloshGym/Pointing-v0: &pointing
   n_envs: 16
   n_timesteps: !!float 3e6
@@ -45,5 +45,7 @@ SloshGym/Burn-v0: &burn
 SloshGym/Burn-v1: *burn
 
 SloshGym/ThrustSteering-v0: *burn
+
+SloshGym/ThrustSteering-v1: *burn
 
 SloshGym/PitchProgram-v0: *burn

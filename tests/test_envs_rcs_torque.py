@@ -1,0 +1,112 @@
+"""The rcs_torque action mode (ThrustSteering-v1): the env allocates the commanded body torque to
+the RCS exactly as the classical baselines' allocator does, and drains what those throttles drain."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import slosh_gym  # noqa: F401
+from slosh_gym.allocation import allocate, propellant_rates, rcs_torque_matrix
+from slosh_gym.dynamics.equations import mass_properties
+from slosh_gym.dynamics.layout import U_THROTTLE
+
+V0, V1 = "SloshGym/ThrustSteering-v0", "SloshGym/ThrustSteering-v1"
+
+
+def _com(env) -> np.ndarray:
+    sc = env.unwrapped.spacecraft
+    out = np.zeros(13)
+    mass_properties(sc.p, sc.ip, sc.x, out)
+    return out[1:4].copy()
+
+
+def _baselines_throttles(env, action: np.ndarray) -> np.ndarray:
+    """What agents.baselines computes for the torque action * scale about the current CoM."""
+    m = env.unwrapped.model
+    thrusters = [m.spacecraft_config.thrusters[k] for k in m.agent_thr]
+    W = rcs_torque_matrix(thrusters, _com(env))
+    return allocate(W, np.clip(action.astype(float), -1, 1) * m.rcs_torque_scale, propellant_rates(thrusters))
+
+
+@pytest.mark.parametrize(("fraction", "scale"), [(0.55, [79.2, 79.2, 35.2]), (1.0, [144.0, 144.0, 64.0])])
+def test_the_torque_action_is_a_share_of_the_couples_pure_torque_authority(fraction: float, scale: list) -> None:
+    """kick_stage's couples: pitch and yaw two 40 N thrusters 3.6 m apart along b3 (144 N m), roll two at
+    +-0.8 m (64 N m)."""
+    env = gym.make(V1, rcs_torque_fraction=fraction)
+    assert env.action_space.shape == (3,)
+    np.testing.assert_allclose(env.unwrapped.model.rcs_torque_scale, scale, rtol=1e-12)
+    env.close()
+
+
+@pytest.mark.parametrize("fraction", [0.0, 1.2, "half"])
+def test_the_torque_fraction_must_be_a_share(fraction) -> None:
+    with pytest.raises(ValueError, match=r"task.rcs_torque_fraction: must (lie in \(0, 1\]|be a number)"):
+        gym.make(V1, rcs_torque_fraction=fraction)
+
+
+def test_v1_steps_as_v0_with_the_baselines_allocation_of_its_torque_bit_for_bit() -> None:
+    """Same seed, same draws: v1 commanded torques, v0 the throttles agents.baselines allocates for
+    them. Both run the same compiled allocator on the same CoM, so the throttles and the states
+    (propellant, slosh, attitude) are equal bit for bit over 60 steps (measured: 0 difference)."""
+    rng = np.random.default_rng(5)
+    one, zero = gym.make(V1), gym.make(V0)
+    one.reset(seed=21)
+    zero.reset(seed=21)
+    a, b = one.unwrapped.spacecraft, zero.unwrapped.spacecraft
+    np.testing.assert_array_equal(a.x, b.x)
+    agent = one.unwrapped.model.agent_thr
+    for _ in range(60):
+        action = rng.uniform(-1.2, 1.2, 3).astype(np.float32)  # beyond the box too: clipped first
+        throttles = _baselines_throttles(one, action)
+        one.step(action)
+        zero.step(zero.unwrapped.model.thruster_actions(throttles))  # float64: no rounding of the throttles
+        np.testing.assert_array_equal(a.u[U_THROTTLE + agent], throttles)
+        np.testing.assert_array_equal(a.x, b.x)
+    used_1, used_0 = one.unwrapped._out[0]["propellant_used_kg"], zero.unwrapped._out[0]["propellant_used_kg"]
+    assert used_1 > 0.1 and used_1 == used_0
+
+
+def test_a_torque_inside_the_envelope_is_delivered_exactly_about_the_centre_of_mass() -> None:
+    env = gym.make(V1)
+    env.reset(seed=3)
+    m = env.unwrapped.model
+    thrusters = [m.spacecraft_config.thrusters[k] for k in m.agent_thr]
+    action = np.array([0.4, -0.3, 0.5], dtype=np.float32)
+    W = rcs_torque_matrix(thrusters, _com(env))
+    env.step(action)
+    u = env.unwrapped.spacecraft.u[U_THROTTLE + m.agent_thr]
+    np.testing.assert_allclose(W @ u, action.astype(float) * m.rcs_torque_scale, rtol=0, atol=1e-9)
+
+
+def test_the_vector_env_allocates_as_the_single_env() -> None:
+    envs = gym.make_vec(V1, num_envs=3)
+    envs.reset(seed=[4, 5, 6])
+    singles = [gym.make(V1) for _ in range(3)]
+    for s, seed in zip(singles, (4, 5, 6), strict=True):
+        s.reset(seed=seed)
+    rng = np.random.default_rng(0)
+    for _ in range(5):
+        actions = rng.uniform(-1, 1, (3, 3)).astype(np.float32)
+        obs, *_ = envs.step(actions)
+        for i, s in enumerate(singles):
+            o, *_ = s.step(actions[i])
+            np.testing.assert_array_equal(obs[i], o)
+    np.testing.assert_array_equal(envs.U[:, U_THROTTLE:], np.array([s.unwrapped.spacecraft.u[U_THROTTLE:]
+                                                                    for s in singles]))
+
+
+def test_thrusters_without_a_pure_torque_about_every_axis_are_refused() -> None:
+    with pytest.raises(ValueError, match=r"task.thrusters: action_mode 'rcs_torque' needs thrusters that give a "
+                                         r"pure torque about every body axis"):
+        gym.make(V1, thrusters="rcs_tz_*")
+
+
+def test_v1_task_is_v0s_but_for_the_action_mode() -> None:
+    import dataclasses
+
+    v0, v1 = gym.make(V0).unwrapped.task, gym.make(V1).unwrapped.task
+    changed = {f.name for f in dataclasses.fields(v0) if getattr(v0, f.name) != getattr(v1, f.name)}
+    assert changed == {"name", "action_mode", "rcs_torque_fraction"}
+    assert (v1.action_mode, v1.rcs_torque_fraction) == ("rcs_torque", 0.55)
