@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import fnmatch
 import math
+import operator
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -21,14 +22,13 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from slosh_gym.config import SpacecraftConfig, check_real_array
+from slosh_gym.config import SpacecraftConfig
 from slosh_gym.dynamics import layout as L
 from slosh_gym.dynamics import pendulum
-from slosh_gym.dynamics.integrator import OK, rk4_run
 from slosh_gym.dynamics.registry import PENDULUM, REACTION_WHEEL
 from slosh_gym.envs import kernels as K
 from slosh_gym.envs.desaturation import write_constants as write_desaturation
-from slosh_gym.envs.guards import require_reset, seed_value
+from slosh_gym.envs.guards import action_array, require_reset, seed_value
 from slosh_gym.envs.observation import Entry, ObservationLayout
 from slosh_gym.envs.randomization import Randomizer
 from slosh_gym.envs.task import MAX_WHEELS, TaskConfig, load_task_config
@@ -45,6 +45,8 @@ from slosh_gym.spacecraft import (
 DEG = math.pi / 180.0
 SLOSH_KEY = "slosh_angles_deg"
 TERMINATION_KEY = "termination"
+TERMINATION_FIELD = K.OUTPUT.names.index("termination")
+REWARD_FIELD = K.OUTPUT.names.index("reward")
 # diagnostics (fields of kernels.OUTPUT) every task reports at each reset and step
 DIAGNOSTICS = ("attitude_error_deg", "rate_deg_s", "propellant_used_kg")
 # diagnostics of a task with the momentum desaturation on
@@ -73,6 +75,13 @@ def rigid_propellant(cfg: SpacecraftConfig) -> SpacecraftConfig:
             extra[mass.tank] += mass.mass
     tanks = tuple(replace(t, propellant_mass=t.propellant_mass + extra[t.name]) for t in cfg.tanks)
     return cfg.with_(tanks=tanks, **{kind.CONFIG_FIELD: () for kind in TANK_FED_TYPES})
+
+
+def _fields_getter(keys: tuple[str, ...]) -> Callable[[tuple[Any, ...]], tuple[Any, ...]]:
+    """Picks the values of the fields ``keys`` (in that order, as a tuple) from an output record's
+    values (an itemgetter: it pickles with the env)."""
+    index = [K.OUTPUT.names.index(key) for key in keys]
+    return operator.itemgetter(*index) if len(index) > 1 else operator.itemgetter(slice(index[0], index[0] + 1))
 
 
 def _unit(rng: np.random.Generator, n: int) -> np.ndarray:
@@ -142,6 +151,8 @@ class TaskModel:
         diagnostics = (*spec.diagnostics, *(DESATURATION_KEYS if task.desaturation.enabled else ()))
         self.step_keys = (*K.REWARD_TERMS, *diagnostics)  # info keys of a step (fields of kernels.OUTPUT)
         self.reset_keys = diagnostics  # info keys of a reset
+        self._step_values = _fields_getter(self.step_keys)
+        self._reset_values = _fields_getter(self.reset_keys)
 
     def _constants(self, n_torque: int) -> np.ndarray:
         """The kernels' task constants (a one-element ``kernels.TASK`` array)."""
@@ -160,6 +171,8 @@ class TaskModel:
         tc["bonus"] = r.bonus
         tc["penalty"] = r.termination_penalty
         tc["period"] = task.control_period
+        tc["dt"] = task.integrator_dt
+        tc["substeps"] = task.substeps
         tc["axis"] = self.axis
         tc["n_torque"] = n_torque
         tc["thruster_action"] = K.THRUSTER_ACTIONS[task.thruster_action]
@@ -220,7 +233,7 @@ class TaskModel:
         ep["q_RN"] = q_rn
         if self.engine >= 0:
             ep["d_N"] = K.quat_rotate(q_rn, tuple(self.axis))
-            ep["v_C0"] = K.com_velocity(p, self.ip, x, u)
+            ep["v_C0"] = K.com_velocity(p, self.ip, x, u, np.empty(K.eval_work_size(self.ip)))
             u[L.U_THROTTLE + self.engine] = task.burn.throttle
         if task.steering is not None:
             ep["turn_axis_N"] = K.quat_rotate(q_rn, tuple(self._turn_axis_B(rng)))
@@ -240,23 +253,25 @@ class TaskModel:
         return w / np.linalg.norm(w)
 
     # ---- info dicts ---------------------------------------------------------------------------
-    def reset_info(self, out: np.void, slosh: np.ndarray) -> dict[str, Any]:
-        """Info of a reset: the diagnostics."""
-        return self._info(out, self.reset_keys, slosh)
-
-    def step_info(self, out: np.void, slosh: np.ndarray) -> dict[str, Any]:
-        """Info of a step: every reward term, the diagnostics and, when the step ended the
-        episode, the termination reason."""
-        info = self._info(out, self.step_keys, slosh)
-        code = int(out["termination"])
-        if code != K.NOT_DONE:
-            info[TERMINATION_KEY] = K.TERMINATIONS[code]
+    # Each info is a fresh dict: wrappers and callbacks may keep a step's info (SB3's Monitor and
+    # VecEnv add keys to it), so one reused across steps would change under them. Its values come
+    # from one conversion of the output record to Python values (``out.item()`` or a row of
+    # ``OUT.tolist()``) picked by field index, not from one field lookup per key.
+    def reset_info(self, values: tuple[Any, ...], slosh: np.ndarray) -> dict[str, Any]:
+        """Info of a reset: the diagnostics. ``values``: the output record as Python values (a row of
+        ``OUT.tolist()``); ``slosh``: the rod angles, an array the info may keep (a copy)."""
+        info = dict(zip(self.reset_keys, self._reset_values(values), strict=True))
+        info[SLOSH_KEY] = slosh
         return info
 
-    @staticmethod
-    def _info(out: np.void, keys: tuple[str, ...], slosh: np.ndarray) -> dict[str, Any]:
-        info: dict[str, Any] = {key: float(out[key]) for key in keys}
-        info[SLOSH_KEY] = slosh.copy()
+    def step_info(self, values: tuple[Any, ...], slosh: np.ndarray) -> dict[str, Any]:
+        """Info of a step: every reward term, the diagnostics and, when the step ended the
+        episode, the termination reason (arguments as for ``reset_info``)."""
+        info = dict(zip(self.step_keys, self._step_values(values), strict=True))
+        info[SLOSH_KEY] = slosh
+        code = values[TERMINATION_FIELD]
+        if code != K.NOT_DONE:
+            info[TERMINATION_KEY] = K.TERMINATIONS[code]
         return info
 
 
@@ -280,7 +295,9 @@ class SloshEnv(gym.Env[np.ndarray, np.ndarray]):
         self.metadata = {**self.metadata, "render_fps": 1.0 / self.task.control_period}
         self.render_mode = render_mode
         self._ep, self._a, self._obs, self._out, self._slosh = self.model.buffers()
-        self._dt, self._substeps = self.task.integrator_dt, self.task.substeps
+        sc = self.spacecraft
+        self._scratch = np.empty(K.step_scratch_size(sc.ip, sc.x.shape[0], sc.u.shape[0]))  # of K.step
+        self._work = self._scratch[-K.eval_work_size(sc.ip):]  # evaluate's part of it
         self._renderer: Any = None
         self._was_reset = False
 
@@ -295,38 +312,41 @@ class SloshEnv(gym.Env[np.ndarray, np.ndarray]):
         self._evaluate()
         if self.render_mode == "human":
             self.render()
-        return self._obs.copy(), self.model.reset_info(self._out[0], self._slosh)
+        return self._obs.copy(), self.model.reset_info(self._out.item(0), self._slosh.copy())
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Apply the action for one control period (see the class docstring); ``ResetNeededError``
-        before the first reset."""
+        before the first reset. One compiled call (``kernels.step``) without spring masses; with
+        them, the new state's spring-step check comes before the evaluation."""
         require_reset(self._was_reset)
         sc, m = self.spacecraft, self.model
-        act = check_real_array("action", action)
-        if act.shape != (m.n_action,):
+        act = action_array("action", action)
+        if act.shape != m.action_space.shape:
             raise ValueError(f"action: must have shape ({m.n_action},) (got {act.shape})")
-        if not K.apply_action(act, self._a, sc.u, self._ep[0], m.agent_thr, m.constants):
+        evaluated = not m.spring_names
+        status = K.step_one(act, sc.p, sc.ip, sc.x, sc.u, self._ep, self._a, m.constants, m.agent_thr, m.rest,
+                            self._obs, self._out, self._slosh, self._scratch, evaluated)
+        if status == K.ACTION_NOT_FINITE:
             raise ValueError(f"action: must be finite (got {act.tolist()})")
-        if self.task.desaturation.enabled:  # no compiled call per step when the option is off
-            K.desaturate(sc.p, sc.ip, sc.x, sc.u, self._ep[0], m.constants)
-        if rk4_run(sc.p, sc.ip, sc.x, sc.u, self._dt, self._substeps, sc.scratch) != OK:
+        if status == K.DIVERGED:
             raise DynamicsDivergedError(f"state became non-finite after t={sc.time:.3f} s; reset the env "
-                                        f"(integrator_dt={self._dt} may be too large)")
-        stiff = m.stiff_springs(sc.p, sc.x)
-        if stiff:
-            raise DynamicsDivergedError(f"after t={sc.time:.3f} s: {stiff}; reset the env")
+                                        f"(integrator_dt={self.task.integrator_dt} may be too large)")
+        if not evaluated:
+            stiff = m.stiff_springs(sc.p, sc.x)
+            if stiff:
+                raise DynamicsDivergedError(f"after t={sc.time:.3f} s: {stiff}; reset the env")
+            self._evaluate()
         sc.time += self.task.control_period
-        self._evaluate()
         if self.render_mode == "human":
             self.render()
-        out = self._out[0]
-        terminated = bool(out["termination"] != K.NOT_DONE)
-        return self._obs.copy(), float(out["reward"]), terminated, False, m.step_info(out, self._slosh)
+        values = self._out.item(0)
+        terminated = values[TERMINATION_FIELD] != K.NOT_DONE
+        return self._obs.copy(), values[REWARD_FIELD], terminated, False, m.step_info(values, self._slosh.copy())
 
     def _evaluate(self) -> None:
         sc, m = self.spacecraft, self.model
         K.evaluate(sc.p, sc.ip, sc.x, sc.u, self._ep[0], self._a, m.constants, m.agent_thr, m.rest, self._obs,
-                   self._out[0], self._slosh)
+                   self._out[0], self._slosh, self._work)
 
     def render(self) -> np.ndarray | None:
         """An RGB frame (``rgb_array``) or a window update (``human``) of the current state."""

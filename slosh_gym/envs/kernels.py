@@ -39,7 +39,7 @@ from slosh_gym.dynamics import pendulum, thruster
 from slosh_gym.dynamics import vec3 as v
 from slosh_gym.dynamics._cache_guard import CORE_DIR, drop_stale_cache
 from slosh_gym.dynamics.equations import energy_momentum, propellant_flows
-from slosh_gym.dynamics.integrator import all_finite
+from slosh_gym.dynamics.integrator import OK, all_finite, rk4_run, scratch_size
 from slosh_gym.dynamics.jit import inline, jit, pjit
 from slosh_gym.dynamics.layout import (
     IP_N_U,
@@ -70,6 +70,9 @@ ATTITUDE, THRUST_AXIS = 0, 1
 # how a thruster's action component a in [-1, 1] becomes its throttle
 AFFINE, POSITIVE = 0, 1  # (a + 1) / 2 (-1 is off; v0 tasks) | max(a, 0) (0 and below are off)
 THRUSTER_ACTIONS = {"affine": AFFINE, "positive": POSITIVE}
+
+# status of one env step (``step``)
+STEPPED, ACTION_NOT_FINITE, DIVERGED = 0, 1, 2
 
 # termination codes; TERMINATIONS[code] is the name reported in info["termination"]
 NOT_DONE, RATE_LIMIT, PROPELLANT_EXHAUSTED, BURN_COMPLETE = 0, 1, 2, 3
@@ -103,6 +106,8 @@ TASK = np.dtype([
     ("bonus", np.float64),
     ("penalty", np.float64),
     ("period", np.float64),  # [s] control period
+    ("dt", np.float64),  # [s] RK4 step
+    ("substeps", np.int64),  # RK4 steps per env step
     ("axis", np.float64, 3),  # thrust axis in B (THRUST_AXIS tasks)
     ("n_torque", np.int64),  # 3 when the action starts with torques, else 0
     ("thruster_action", np.int64),  # AFFINE or POSITIVE
@@ -246,10 +251,19 @@ def propellant_total(p, ip, x):
 
 
 @jit
-def com_velocity(p, ip, x, u):
-    """Velocity of the system CoM in N [m/s] (``u``: the inputs, whose throttles set the outflow)."""
-    em = np.empty(12)
-    energy_momentum(p, ip, x, u, np.empty(work_size(ip)), em)
+def eval_work_size(ip):
+    """Length of the scratch array ``w`` of ``evaluate`` (and ``com_velocity``): the equations'
+    work array, then ``energy_momentum``'s 12 outputs."""
+    return work_size(ip) + 12
+
+
+@jit
+def com_velocity(p, ip, x, u, w):
+    """Velocity of the system CoM in N [m/s] (``u``: the inputs, whose throttles set the outflow;
+    ``w``: scratch of ``eval_work_size``)."""
+    n = work_size(ip)
+    em = w[n:n + 12]
+    energy_momentum(p, ip, x, u, w[:n], em)
     return em[8] / em[11], em[9] / em[11], em[10] / em[11]
 
 
@@ -454,8 +468,9 @@ def reward(t, out, angle, rate, effort, commanded, code):
 
 
 @jit
-def evaluate(p, ip, x, u, ep, a, tc, agent_thr, rest, obs, out, slosh):
-    """Observation, reward terms, diagnostics and termination code of the current state."""
+def evaluate(p, ip, x, u, ep, a, tc, agent_thr, rest, obs, out, slosh, w):
+    """Observation, reward terms, diagnostics and termination code of the current state (``w``:
+    scratch of ``eval_work_size``)."""
     t = tc[0]
     omega = v.load3(x, X_OMEGA_BN_B)
     q_bn = mrp_to_quat(v.load3(x, X_SIGMA_BN))
@@ -469,7 +484,6 @@ def evaluate(p, ip, x, u, ep, a, tc, agent_thr, rest, obs, out, slosh):
         for k in range(3):
             obs[t.o_rate + k] = clip(omega[k] / t.max_rate, -1.0, 1.0)
     rate = math.sqrt(v.dot(omega, omega))
-    w = np.empty(work_size(ip))
     f = propellant_flows(p, ip, x, u, w)
     prop = observe_fuel(t, p, ip, w, f, obs)
     step = ep.step
@@ -494,36 +508,77 @@ def evaluate(p, ip, x, u, ep, a, tc, agent_thr, rest, obs, out, slosh):
     out.desaturating = ep.desaturating
     out.desaturation_propellant_kg = ep.desat_propellant
     out.termination = code
-    if t.engine >= 0:
-        dv = v.sub(com_velocity(p, ip, x, u), v.load3(ep.v_C0, 0))
+    if t.engine >= 0:  # the last use of the flows in w: com_velocity overwrites them
+        dv = v.sub(com_velocity(p, ip, x, u, w), v.load3(ep.v_C0, 0))
         out.delta_v_achieved = math.sqrt(v.dot(dv, dv))
         out.delta_v_direction_error_deg = RAD2DEG * angle_between(dv, d_n)
+
+
+@jit
+def step_scratch_size(ip, n_x, n_u):
+    """Length of the scratch array of ``step``: ``rk4_run``'s, then ``evaluate``'s."""
+    return scratch_size(ip, n_x, n_u) + eval_work_size(ip)
+
+
+@inline
+def eval_work(ip, s):
+    """evaluate's part of a scratch array of ``step_scratch_size`` (its end)."""
+    return s[s.shape[0] - eval_work_size(ip):]
+
+
+@jit
+def step(action, p, ip, x, u, ep, a, tc, agent_thr, rest, obs, out, slosh, s, evaluated):
+    """One env step of one spacecraft: apply_action, desaturate (a task with it on), ``rk4_run``
+    of tc's substeps and dt, then (``evaluated``) evaluate, over the scratch s (length
+    ``step_scratch_size``). Returns STEPPED; ACTION_NOT_FINITE, writing nothing; DIVERGED, x at
+    the last finite state and nothing evaluated. ``evaluated`` False leaves the evaluation to the
+    caller, who checks the new state first (the spring masses' step limits)."""
+    t = tc[0]
+    if not apply_action(action, a, u, ep, agent_thr, tc):
+        return ACTION_NOT_FINITE
+    desaturate(p, ip, x, u, ep, tc)
+    if rk4_run(p, ip, x, u, t.dt, t.substeps, s[:s.shape[0] - eval_work_size(ip)]) != OK:
+        return DIVERGED
+    if evaluated:
+        evaluate(p, ip, x, u, ep, a, tc, agent_thr, rest, obs, out, slosh, eval_work(ip, s))
+    return STEPPED
+
+
+@jit
+def step_one(action, p, ip, x, u, ep, a, tc, agent_thr, rest, obs, out, slosh, s, evaluated):
+    """step for a single env, whose records ep and out come as one-element arrays (a numpy record
+    costs ~1 us more than an array to pass into a compiled call)."""
+    return step(action, p, ip, x, u, ep[0], a, tc, agent_thr, rest, obs, out[0], slosh, s, evaluated)
 
 
 # ---- batches (rows of P, X, U, EP, A, OBS, OUT, SLOSH) -------------------------------------
 
 
 @jit
-def apply_action_batch(actions, A, U, EP, agent_thr, tc):
-    """apply_action for every row; returns -1, or the first row that is not finite (then
-    nothing is written)."""
+def first_not_finite(actions):
+    """The first row of actions that is not finite, or -1."""
     for e in range(actions.shape[0]):
         if not all_finite(actions[e], actions.shape[1]):
             return e
-    for e in range(actions.shape[0]):
-        apply_action(actions[e], A[e], U[e], EP[e], agent_thr, tc)
     return -1
 
 
-@jit
-def desaturate_batch(P, ip, X, U, EP, tc):
-    """desaturate for every row."""
-    for e in range(X.shape[0]):
-        desaturate(P[e], ip, X[e], U[e], EP[e], tc)
+@pjit
+def step_batch(actions, P, ip, X, U, EP, A, tc, agent_thr, rest, OBS, OUT, SLOSH, S, evaluated, status):
+    """step for every row, in parallel (S: the rows' scratch; its status into status[e]);
+    returns -1, or the first row whose action is not finite (then nothing is written)."""
+    bad = first_not_finite(actions)
+    if bad >= 0:
+        return bad
+    for e in nb.prange(X.shape[0]):
+        status[e] = step(actions[e], P[e], ip, X[e], U[e], EP[e], A[e], tc, agent_thr, rest, OBS[e], OUT[e],
+                         SLOSH[e], S[e], evaluated)
+    return -1
 
 
 @pjit
-def evaluate_batch(P, ip, X, U, EP, A, tc, agent_thr, rest, OBS, OUT, SLOSH):
-    """evaluate for every row, in parallel."""
+def evaluate_batch(P, ip, X, U, EP, A, tc, agent_thr, rest, OBS, OUT, SLOSH, S):
+    """evaluate for every row, in parallel (S: the rows' scratch of ``step_scratch_size``)."""
     for e in nb.prange(X.shape[0]):
-        evaluate(P[e], ip, X[e], U[e], EP[e], A[e], tc, agent_thr, rest, OBS[e], OUT[e], SLOSH[e])
+        evaluate(P[e], ip, X[e], U[e], EP[e], A[e], tc, agent_thr, rest, OBS[e], OUT[e], SLOSH[e],
+                 eval_work(ip, S[e]))

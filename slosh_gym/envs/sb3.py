@@ -46,8 +46,8 @@ class SB3VecEnv(VecEnv):
     def reset(self) -> VecEnvObs:
         seeds = None if all(s is None for s in self._seeds) else list(self._seeds)
         obs, _ = self.batch.reset(seed=seeds)
-        self.reset_infos = [self.batch.model.reset_info(out, slosh)
-                            for out, slosh in zip(self.batch.OUT, self.batch.SLOSH, strict=True)]
+        self.reset_infos = [self.batch.model.reset_info(values, slosh)
+                            for values, slosh in zip(self.batch.OUT.tolist(), self.batch.SLOSH.copy(), strict=True)]
         self._reset_seeds()
         self._reset_options()
         return obs
@@ -61,7 +61,9 @@ class SB3VecEnv(VecEnv):
         batch, model = self.batch, self.batch.model
         _, rewards, terminated, truncated = batch.advance(self._actions)
         dones = terminated | truncated
-        infos = [model.step_info(out, slosh) for out, slosh in zip(batch.OUT, batch.SLOSH, strict=True)]
+        # one conversion of the whole batch (each info's slosh angles: a row of one fresh copy)
+        infos = [model.step_info(values, slosh)
+                 for values, slosh in zip(batch.OUT.tolist(), batch.SLOSH.copy(), strict=True)]
         if not dones.any():
             for info in infos:
                 info["TimeLimit.truncated"] = False
@@ -71,7 +73,7 @@ class SB3VecEnv(VecEnv):
         for i in np.flatnonzero(dones):
             infos[i]["terminal_observation"] = batch.OBS[i].copy()
             batch.restart(i)
-            self.reset_infos[i] = model.reset_info(batch.OUT[i], batch.SLOSH[i])
+            self.reset_infos[i] = model.reset_info(batch.OUT.item(i), batch.SLOSH[i].copy())
         return batch.OBS.copy(), rewards.astype(np.float32), dones, infos
 
     def close(self) -> None:

@@ -24,9 +24,10 @@ behaviour of ``gymnasium.vector.SyncVectorEnv(..., autoreset_mode=MODE)`` bit fo
 The time limit (``max_episode_steps``, set by ``make_vec`` from the registration) truncates like
 ``gymnasium.wrappers.TimeLimit``.
 
-Each step is three compiled calls over the whole batch (actions into inputs, RK4
-``rk4_advance_batch``, observation and reward ``evaluate_batch``); only resets run per
-sub-env in Python.
+Each step is one compiled call over the whole batch (``kernels.step_batch``: actions into
+inputs, RK4, observation and reward, row by row in parallel); a spacecraft with spring masses
+takes a second one (``evaluate_batch``) after the check of their step limits. Only resets run
+per sub-env in Python.
 
 Threads: ``slosh_gym.envs`` selects numba's ``workqueue`` threading layer unless
 ``NUMBA_THREADING_LAYER`` is set (see ``kernels``): it must not be entered from two Python
@@ -43,12 +44,11 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from slosh_gym.config import check_int, check_real_array
-from slosh_gym.dynamics.integrator import OK, rk4_advance_batch, scratch_size
+from slosh_gym.config import check_int
 from slosh_gym.envs import kernels as K
 from slosh_gym.envs.core import SLOSH_KEY, TERMINATION_KEY, TaskModel, TaskSpec
-from slosh_gym.envs.guards import require_reset, seed_value
-from slosh_gym.envs.serial import PARALLEL_FROM, evaluate_rows, rk4_advance_rows
+from slosh_gym.envs.guards import action_array, require_reset, seed_value
+from slosh_gym.envs.serial import PARALLEL_FROM, evaluate_rows, step_rows
 from slosh_gym.envs.task import load_task_config
 from slosh_gym.spacecraft import DynamicsDivergedError
 
@@ -97,11 +97,11 @@ class SloshVectorEnv(VectorEnv):
         # DISABLED: waiting for a reset by mask)
         self.finished = np.zeros(num_envs, dtype=bool)
         self._status = np.zeros(num_envs, dtype=np.int64)
-        self._scratch = np.empty((num_envs, scratch_size(m.ip, self.X.shape[1], self.U.shape[1])))
+        self._scratch = np.empty((num_envs, K.step_scratch_size(m.ip, self.X.shape[1], self.U.shape[1])))
         self._rngs: list[np.random.Generator | None] = [None] * num_envs
         self._was_reset = False
         parallel = num_envs >= PARALLEL_FROM  # small batches: no thread hand-off (envs.serial)
-        self._advance_all = rk4_advance_batch if parallel else rk4_advance_rows
+        self._advance_all = K.step_batch if parallel else step_rows
         self._evaluate_all = K.evaluate_batch if parallel else evaluate_rows
 
     def reset(self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None
@@ -167,33 +167,35 @@ class SloshVectorEnv(VectorEnv):
         ``ResetNeededError`` before the first reset."""
         require_reset(self._was_reset)
         m = self.model
-        act = check_real_array("actions", actions)
-        if act.shape != (self.num_envs, m.n_action):
+        act = action_array("actions", actions)
+        if act.shape != self.action_space.shape:
             raise ValueError(f"actions: must have shape ({self.num_envs}, {m.n_action}) (got {act.shape})")
         if self.autoreset_mode == AutoresetMode.DISABLED and self.finished.any():
             raise ValueError(f"sub-envs {np.flatnonzero(self.finished).tolist()}: episode over (autoreset_mode "
                              f"DISABLED); reset them with reset(options={{'reset_mask': mask}}) first")
-        bad = K.apply_action_batch(act, self.A, self.U, self.EP, m.agent_thr, m.constants)
+        evaluated = not m.spring_names  # else the spring-step check of the new states comes first
+        bad = self._advance_all(act, self.P, m.ip, self.X, self.U, self.EP, self.A, m.constants, m.agent_thr, m.rest,
+                                self.OBS, self.OUT, self.SLOSH, self._scratch, evaluated, self._status)
         if bad >= 0:
             raise ValueError(f"actions[{bad}]: must be finite (got {act[bad].tolist()})")
-        if self.task.desaturation.enabled:  # no compiled call per step when the option is off
-            K.desaturate_batch(self.P, m.ip, self.X, self.U, self.EP, m.constants)
-        self._advance_all(self.P, m.ip, self.X, self.U, self.task.integrator_dt, self.task.substeps, self._status,
-                          self._scratch)
         # NEXT_STEP: the sub-envs that ended last step start their next episode instead
         restart = self.finished if self.autoreset_mode == AutoresetMode.NEXT_STEP else np.zeros_like(self.finished)
         restarting = bool(restart.any())  # else the masking below is skipped (most steps; SAME_STEP always)
-        diverged = (self._status != OK) & ~restart if restarting else self._status != OK
+        diverged = (self._status != K.STEPPED) & ~restart if restarting else self._status != K.STEPPED
         if diverged.any():
             raise DynamicsDivergedError(f"sub-envs {np.flatnonzero(diverged).tolist()}: state became "
                                         f"non-finite; reset them (integrator_dt={self.task.integrator_dt})")
-        stiff = m.stiff_springs(self.P, self.X)
-        if stiff:
-            raise DynamicsDivergedError(f"{stiff}; reset them")
+        if not evaluated:
+            stiff = m.stiff_springs(self.P, self.X)
+            if stiff:
+                raise DynamicsDivergedError(f"{stiff}; reset them")
         if restarting:
             for i in np.flatnonzero(restart):
                 self._reset_arrays(i)
-        self._evaluate()
+                if evaluated:
+                    self._evaluate_row(i)
+        if not evaluated:
+            self._evaluate()
         self.elapsed += 1
         rewards = self.OUT["reward"].copy()
         terminated = self.OUT["termination"] != K.NOT_DONE
@@ -256,10 +258,10 @@ class SloshVectorEnv(VectorEnv):
     def _evaluate_row(self, i: int) -> None:
         m = self.model
         K.evaluate(self.P[i], m.ip, self.X[i], self.U[i], self.EP[i], self.A[i], m.constants, m.agent_thr, m.rest,
-                   self.OBS[i], self.OUT[i], self.SLOSH[i])
+                   self.OBS[i], self.OUT[i], self.SLOSH[i], self._scratch[i, -K.eval_work_size(m.ip):])
 
     def _evaluate(self) -> None:
         m = self.model
         self._evaluate_all(self.P, m.ip, self.X, self.U, self.EP, self.A, m.constants, m.agent_thr, m.rest,
-                           self.OBS, self.OUT, self.SLOSH)
+                           self.OBS, self.OUT, self.SLOSH, self._scratch)
 
