@@ -298,6 +298,12 @@ class SloshEnv(gym.Env[np.ndarray, np.ndarray]):
         sc = self.spacecraft
         self._scratch = np.empty(K.step_scratch_size(sc.ip, sc.x.shape[0], sc.u.shape[0]))  # of K.step
         self._work = self._scratch[-K.eval_work_size(sc.ip):]  # evaluate's part of it
+        # the arrays K.step_one takes after the action, looked up once (all live as long as the
+        # env; a copy of the env copies the tuple with them)
+        self._step_arrays = (sc.p, sc.ip, sc.x, sc.u, self._ep, self._a, self.model.constants, self.model.agent_thr,
+                             self.model.rest, self._obs, self._out, self._slosh, self._scratch)
+        self._action_shape = (self.model.n_action,)
+        self._evaluated = not self.model.spring_names  # else the spring-step check of the new state comes first
         self._renderer: Any = None
         self._was_reset = False
 
@@ -319,20 +325,18 @@ class SloshEnv(gym.Env[np.ndarray, np.ndarray]):
         before the first reset. One compiled call (``kernels.step``) without spring masses; with
         them, the new state's spring-step check comes before the evaluation."""
         require_reset(self._was_reset)
-        sc, m = self.spacecraft, self.model
         act = action_array("action", action)
-        if act.shape != m.action_space.shape:
-            raise ValueError(f"action: must have shape ({m.n_action},) (got {act.shape})")
-        evaluated = not m.spring_names
-        status = K.step_one(act, sc.p, sc.ip, sc.x, sc.u, self._ep, self._a, m.constants, m.agent_thr, m.rest,
-                            self._obs, self._out, self._slosh, self._scratch, evaluated)
+        if act.shape != self._action_shape:
+            raise ValueError(f"action: must have shape {self._action_shape} (got {act.shape})")
+        status = K.step_one(act, *self._step_arrays, self._evaluated)
+        sc = self.spacecraft
         if status == K.ACTION_NOT_FINITE:
             raise ValueError(f"action: must be finite (got {act.tolist()})")
         if status == K.DIVERGED:
             raise DynamicsDivergedError(f"state became non-finite after t={sc.time:.3f} s; reset the env "
                                         f"(integrator_dt={self.task.integrator_dt} may be too large)")
-        if not evaluated:
-            stiff = m.stiff_springs(sc.p, sc.x)
+        if not self._evaluated:
+            stiff = self.model.stiff_springs(sc.p, sc.x)
             if stiff:
                 raise DynamicsDivergedError(f"after t={sc.time:.3f} s: {stiff}; reset the env")
             self._evaluate()
@@ -341,7 +345,8 @@ class SloshEnv(gym.Env[np.ndarray, np.ndarray]):
             self.render()
         values = self._out.item(0)
         terminated = values[TERMINATION_FIELD] != K.NOT_DONE
-        return self._obs.copy(), values[REWARD_FIELD], terminated, False, m.step_info(values, self._slosh.copy())
+        return self._obs.copy(), values[REWARD_FIELD], terminated, False, self.model.step_info(values,
+                                                                                              self._slosh.copy())
 
     def _evaluate(self) -> None:
         sc, m = self.spacecraft, self.model
