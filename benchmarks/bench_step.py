@@ -1,23 +1,24 @@
 """Speed regression: one ``env.step`` of every registered env against references in the same run.
 
-    python benchmarks/bench_step.py [--steps 20000] [--repeats 5] [--batch 256 1024]
+    python benchmarks/bench_step.py [--steps 2000] [--repeats 25] [--batch 256 1024]
 
 For every registered id (``slosh_gym.ENVIRONMENTS``, ``gym.make`` with its defaults): the cost
 of one ``env.step`` with zero actions (resets included), best of ``--repeats`` runs of
 ``--steps`` steps, as a ratio to two references timed in turn with it, so a change of load hits
-all alike:
+all alike (short runs, many rounds: on a shared machine the best of each catches a quiet
+moment); and the same env's ``env.unwrapped.step``, which leaves out the wrappers ``gym.make``
+adds (PassiveEnvChecker, OrderEnforcing, TimeLimit). References:
 
 - Gymnasium's ``Pendulum-v1`` (``gym.make``), the usual yardstick of a cheap env;
 - a hub-only spacecraft (``Pointing-v0`` with a rigid hub: no slosh masses, tanks or thrusters),
   the cost of the env machinery around the smallest physics;
 
-and for the bound numba puts on any of it, one call of an empty compiled function. Then the
-native vector env's env-steps/s at ``--batch`` sub-envs (Pointing-v0, zero actions).
+and for the bound numba puts on any of it, one call of an empty compiled function with two
+array arguments (each further argument adds to it: the env step's kernel takes 15). Then the
+native vector env's env-steps/s at ``--batch`` sub-envs (Pointing-v0, zero actions), wall time
+and CPU time (all threads) per env-step.
 
-Comparing two revisions in one run: check both out side by side (``git worktree add
-../before REV``) and run this script from each in turn, interleaved, with each tree first on
-``PYTHONPATH`` (``PYTHONPATH=../before python ../before/benchmarks/bench_step.py``), then again
-the other way round; compare the ratios, which cancel most of the machine's load.
+Comparing two revisions: ``benchmarks/README.md``.
 """
 
 from __future__ import annotations
@@ -40,10 +41,12 @@ def hub_only_spacecraft() -> dict:
     return {"name": "hub_only", "hub": preset["hub"]}
 
 
-def step_cost(env: gym.Env, steps: int) -> Callable[[], float]:
-    """A timer of ``steps`` zero-action ``env.step`` calls (resets included) [s per step]."""
+def step_cost(env: gym.Env, steps: int, reset: bool = True) -> Callable[[], float]:
+    """A timer of ``steps`` zero-action ``env.step`` calls (resets included) [s per step];
+    ``reset`` False: the env was reset already (an unwrapped env, timed with its wrapped one)."""
     zero = np.zeros(env.action_space.shape, dtype=env.action_space.dtype)
-    env.reset(seed=0)
+    if reset:
+        env.reset(seed=0)
 
     def run() -> float:
         start = time.perf_counter()
@@ -74,32 +77,37 @@ def dispatch_cost(calls: int) -> Callable[[], float]:
     return run
 
 
-def vector_rate(num_envs: int, steps: int) -> float:
-    """Env-steps/s of the native vector env of Pointing-v0 (zero actions, autoresets), best of 3."""
+def vector_rate(num_envs: int, steps: int, repeats: int) -> tuple[float, float]:
+    """(env-steps/s, CPU us per env-step summed over threads) of the native vector env of
+    Pointing-v0 (zero actions, autoresets), each the best of ``repeats``."""
     envs = gym.make_vec("SloshGym/Pointing-v0", num_envs=num_envs)
     envs.reset(seed=0)
     zero = np.zeros(envs.action_space.shape, dtype=np.float32)
     envs.step(zero)
-    best = 0.0
-    for _ in range(3):
-        start = time.perf_counter()
+    best, cpu = 0.0, np.inf
+    for _ in range(repeats):
+        start, start_cpu = time.perf_counter(), time.process_time()
         for _ in range(steps):
             envs.step(zero)
         best = max(best, steps * num_envs / (time.perf_counter() - start))
+        cpu = min(cpu, (time.process_time() - start_cpu) / (steps * num_envs))
     envs.close()
-    return best
+    return best, cpu * 1e6
 
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--steps", type=int, default=20_000, help="env steps per timing (default 20000)")
-    p.add_argument("--repeats", type=int, default=5, help="timings per env; the best counts (default 5)")
+    p.add_argument("--steps", type=int, default=2000, help="env steps per timing (default 2000)")
+    p.add_argument("--repeats", type=int, default=25, help="timings per env; the best counts (default 25)")
     p.add_argument("--batch", type=int, nargs="+", default=[256, 1024], help="vector env sizes (default 256 1024)")
     args = p.parse_args()
+    envs = {env_id: gym.make(env_id) for env_id in slosh_gym.ENVIRONMENTS}
     timers = {"Pendulum-v1": step_cost(gym.make("Pendulum-v1"), args.steps),
               "hub only (Pointing-v0)": step_cost(gym.make("SloshGym/Pointing-v0", spacecraft=hub_only_spacecraft()),
                                                   args.steps),
-              **{env_id: step_cost(gym.make(env_id), args.steps) for env_id in slosh_gym.ENVIRONMENTS},
+              **{env_id: step_cost(env, args.steps) for env_id, env in envs.items()},
+              **{f"{env_id} unwrapped": step_cost(env.unwrapped, args.steps, reset=False)
+                 for env_id, env in envs.items()},
               "empty compiled call": dispatch_cost(args.steps)}
     best = {name: np.inf for name in timers}
     for _ in range(args.repeats):  # in turn: a change of load hits every row alike
@@ -107,14 +115,19 @@ def main() -> None:
             best[name] = min(best[name], run())
     pendulum, hub = best["Pendulum-v1"], best["hub only (Pointing-v0)"]
     print(f"slosh_gym {slosh_gym.__version__}: best of {args.repeats} x {args.steps} zero-action steps\n")
-    print("| env | env.step [us] | / Pendulum-v1 | / hub only |")
-    print("|---|---|---|---|")
+    print("| env | env.step [us] | / Pendulum-v1 | / hub only | env.unwrapped.step [us] | / Pendulum-v1 |")
+    print("|---|---|---|---|---|---|")
     for name, cost in best.items():
-        print(f"| {name} | {cost * 1e6:.2f} | {cost / pendulum:.2f} | {cost / hub:.2f} |")
-    print("\n| native vector env (Pointing-v0) | env-steps/s |")
-    print("|---|---|")
+        if name.endswith(" unwrapped"):
+            continue
+        inner = best.get(f"{name} unwrapped")
+        unwrapped = "" if inner is None else f" {inner * 1e6:.2f} | {inner / pendulum:.2f} |"
+        print(f"| {name} | {cost * 1e6:.2f} | {cost / pendulum:.2f} | {cost / hub:.2f} |{unwrapped or ' | |'}")
+    print("\n| native vector env (Pointing-v0) | env-steps/s | CPU us per env-step |")
+    print("|---|---|---|")
     for n in args.batch:
-        print(f"| {n} envs | {vector_rate(n, max(args.steps // n, 20)):,.0f} |")
+        rate, cpu = vector_rate(n, max(20 * args.steps // n, 20), 5)
+        print(f"| {n} envs | {rate:,.0f} | {cpu:.2f} |")
 
 
 if __name__ == "__main__":
