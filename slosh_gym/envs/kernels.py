@@ -2,7 +2,11 @@
 
 Each function works on one spacecraft; the ``*_batch`` versions run it over the rows of a
 batch. The single environments and the vector environment call the same functions, so the
-logic exists once. Arrays per spacecraft: ``p, ip, x, u`` of the core, ``a`` (the clipped
+logic exists once: ``step`` (``step_one``, ``step_batch``) is a whole env step in one compiled
+call — apply_action, desaturate, the RK4 sub-steps, evaluate — over scratch the env owns
+(``step_scratch_size``), so a step allocates nothing. A new observable, reward term or
+termination code is a change to ``evaluate``'s helpers (``OBSERVABLES``, ``reward``,
+``termination``) alone. Arrays per spacecraft: ``p, ip, x, u`` of the core, ``a`` (the clipped
 action), ``obs`` (float32), ``slosh`` (each pendulum's rod angle from its rest axis [deg]);
 records (numpy structured scalars, fields by name): ``ep`` (this episode's values,
 ``EPISODE``) and ``out`` (reward, its terms and the diagnostics, ``OUTPUT``: its field
@@ -259,8 +263,8 @@ def eval_work_size(ip):
 
 @jit
 def com_velocity(p, ip, x, u, w):
-    """Velocity of the system CoM in N [m/s] (``u``: the inputs, whose throttles set the outflow;
-    ``w``: scratch of ``eval_work_size``)."""
+    """Velocity of the system CoM in N [m/s], lin_mom_N / m_sc from ``energy_momentum`` (``u``:
+    the inputs, whose throttles set the outflow; ``w``: scratch of ``eval_work_size``)."""
     n = work_size(ip)
     em = w[n:n + 12]
     energy_momentum(p, ip, x, u, w[:n], em)
