@@ -14,7 +14,7 @@ adds (PassiveEnvChecker, OrderEnforcing, TimeLimit). References:
   the cost of the env machinery around the smallest physics;
 
 and for the bound numba puts on any of it, one call of an empty compiled function with two
-array arguments (each further argument adds to it: the env step's kernel takes 15). Then the
+array arguments, and with as many as the env step's one compiled call takes (``STEP_ARGS``). Then the
 native vector env's env-steps/s at ``--batch`` sub-envs (Pointing-v0, zero actions), wall time
 and CPU time (all threads) per env-step.
 
@@ -33,6 +33,8 @@ import numpy as np
 
 import slosh_gym
 from slosh_gym.resources import read_config
+
+STEP_ARGS = 15  # arguments of slosh_gym.envs.kernels.step_one: the action, 13 arrays, a flag
 
 
 def hub_only_spacecraft() -> dict:
@@ -58,20 +60,20 @@ def step_cost(env: gym.Env, steps: int, reset: bool = True) -> Callable[[], floa
     return run
 
 
-def dispatch_cost(calls: int) -> Callable[[], float]:
-    """A timer of ``calls`` calls of an empty compiled function with two array arguments [s each]."""
+def dispatch_cost(calls: int, n_args: int) -> Callable[[], float]:
+    """A timer of ``calls`` calls of an empty compiled function of ``n_args`` float64 arrays [s each]."""
 
     @numba.njit
-    def empty(a: np.ndarray, b: np.ndarray) -> None:
+    def empty(*arrays: np.ndarray) -> None:
         pass
 
-    a, b = np.zeros(8), np.zeros(8)
-    empty(a, b)
+    arrays = [np.zeros(8) for _ in range(n_args)]
+    empty(*arrays)
 
     def run() -> float:
         start = time.perf_counter()
         for _ in range(calls):
-            empty(a, b)
+            empty(*arrays)
         return (time.perf_counter() - start) / calls
 
     return run
@@ -108,7 +110,8 @@ def main() -> None:
               **{env_id: step_cost(env, args.steps) for env_id, env in envs.items()},
               **{f"{env_id} unwrapped": step_cost(env.unwrapped, args.steps, reset=False)
                  for env_id, env in envs.items()},
-              "empty compiled call": dispatch_cost(args.steps)}
+              "empty compiled call": dispatch_cost(args.steps, 2),
+              f"empty compiled call, {STEP_ARGS} arrays": dispatch_cost(args.steps, STEP_ARGS)}
     best = {name: np.inf for name in timers}
     for _ in range(args.repeats):  # in turn: a change of load hits every row alike
         for name, run in timers.items():
