@@ -7,7 +7,10 @@ of one ``env.step`` with zero actions (resets included), best of ``--repeats`` r
 ``--steps`` steps, as a ratio to two references timed in turn with it, so a change of load hits
 all alike (short runs, many rounds: on a shared machine the best of each catches a quiet
 moment); and the same env's ``env.unwrapped.step``, which leaves out the wrappers ``gym.make``
-adds (PassiveEnvChecker, OrderEnforcing, TimeLimit). References:
+adds (PassiveEnvChecker, OrderEnforcing, TimeLimit). The single-env figures are the calling
+thread's CPU time (``time.thread_time``): time the thread waits for a core on a shared machine is
+left out, the cost it pays in sharing caches is not; on an idle machine it equals wall time.
+References:
 
 - Gymnasium's ``Pendulum-v1`` (``gym.make``), the usual yardstick of a cheap env;
 - a hub-only spacecraft (``Pointing-v0`` with a rigid hub: no slosh masses, tanks or thrusters),
@@ -51,11 +54,11 @@ def step_cost(env: gym.Env, steps: int, reset: bool = True) -> Callable[[], floa
         env.reset(seed=0)
 
     def run() -> float:
-        start = time.perf_counter()
+        start = time.thread_time()
         for _ in range(steps):
             if any(env.step(zero)[2:4]):
                 env.reset()
-        return (time.perf_counter() - start) / steps
+        return (time.thread_time() - start) / steps
 
     return run
 
@@ -71,10 +74,10 @@ def dispatch_cost(calls: int, n_args: int) -> Callable[[], float]:
     empty(*arrays)
 
     def run() -> float:
-        start = time.perf_counter()
+        start = time.thread_time()
         for _ in range(calls):
             empty(*arrays)
-        return (time.perf_counter() - start) / calls
+        return (time.thread_time() - start) / calls
 
     return run
 
@@ -118,7 +121,7 @@ def main() -> None:
             best[name] = min(best[name], run())
     pendulum, hub = best["Pendulum-v1"], best["hub only (Pointing-v0)"]
     print(f"slosh_gym {slosh_gym.__version__}: best of {args.repeats} x {args.steps} zero-action steps\n")
-    print("| env | env.step [us] | / Pendulum-v1 | / hub only | env.unwrapped.step [us] | / Pendulum-v1 |")
+    print("| env | env.step [us CPU] | / Pendulum-v1 | / hub only | env.unwrapped.step [us CPU] | / Pendulum-v1 |")
     print("|---|---|---|---|---|---|")
     for name, cost in best.items():
         if name.endswith(" unwrapped"):
