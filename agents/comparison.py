@@ -1,7 +1,8 @@
 """Paired comparisons on replayed episodes: slosh/rigid and controller/controller tables.
 
 ``rigid_reference`` runs one policy on the same seeds twice: on the task as configured and on
-its rigid equivalent (``slosh: false``: every slosh mass frozen into its tank's propellant),
+its rigid equivalent (``slosh: false``: every slosh mass locked at its rest position, with the
+same mass properties at every fill),
 after checking that both vehicles start every episode identically (target, attitude, rates,
 observation, randomised hub, thrust and propellant). ``paired_table`` turns two runs'
 per-episode metrics into ratios with paired 95 % CIs (``agents.stats``).

@@ -24,6 +24,7 @@ ENVIRONMENTS = {
     "SloshGym/Burn-v1": ("burn:BurnV1Env", "burn:BurnV1VectorEnv", 1000),
     "SloshGym/ThrustSteering-v0": ("steering:ThrustSteeringEnv", "steering:ThrustSteeringVectorEnv", 1000),
     "SloshGym/PitchProgram-v0": ("pitch_program:PitchProgramEnv", "pitch_program:PitchProgramVectorEnv", 1000),
+    "SloshGym/SpinNutation-v0": ("spin:SpinNutationEnv", "spin:SpinNutationVectorEnv", 30000),
 }
 
 

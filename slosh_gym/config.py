@@ -66,6 +66,7 @@ class PendulumConfig:
     theta: float = 0.0  # [rad]
     phi_dot: float = 0.0  # [rad/s]
     theta_dot: float = 0.0  # [rad/s]
+    locked: bool = False  # held at rest on pHat_01, a point mass fixed in B (the rigid reference)
 
 
 @dataclass(frozen=True)
@@ -91,6 +92,7 @@ class SpringMassConfig:
     rho: float = 0.0  # displacement from the rest point along pHat [m]
     rho_dot: float = 0.0  # [m/s]
     stiffness_scaling: str = "fixed"  # fixed (Basilisk) | mass: k and c scale with mass / this mass
+    locked: bool = False  # held at its rest point, a point mass fixed in B (the rigid reference)
 
 
 @dataclass(frozen=True)
@@ -362,7 +364,8 @@ def _parse_tank(k: int, d: Any) -> TankConfig:
 
 def _parse_pendulum(k: int, d: Any) -> PendulumConfig:
     p = f"pendulums[{k}]"
-    allowed = {"name", "tank", "length", "mass", "d", *FRAME_KEYS, "damping", "phi", "theta", "phi_dot", "theta_dot"}
+    allowed = {"name", "tank", "length", "mass", "d", *FRAME_KEYS, "damping", "phi", "theta", "phi_dot", "theta_dot",
+               "locked"}
     d = check_keys(p, d, allowed, {"name", "length", "mass", "d"})
     eye = np.eye(3)
     frame = _frame(f"{p}.pHat_0", [d.get(key, eye[i]) for i, key in enumerate(FRAME_KEYS)])
@@ -370,6 +373,9 @@ def _parse_pendulum(k: int, d: Any) -> PendulumConfig:
     if abs(math.cos(theta)) < 1e-6:
         raise field_error(f"{p}.theta", "must not be +-90 deg (rotate pHat_0 instead)", theta)
     tank = d.get("tank")
+    locked = check_bool(f"{p}.locked", d.get("locked", False))
+    motion = {key: check_number(f"{p}.{key}", d.get(key, 0.0)) for key in ("phi", "phi_dot", "theta_dot")}
+    _at_rest_if_locked(p, locked, {**motion, "theta": theta})
     return PendulumConfig(
         name=check_name(f"{p}.name", d["name"]),
         tank=None if tank is None else check_name(f"{p}.tank", tank),
@@ -382,7 +388,16 @@ def _parse_pendulum(k: int, d: Any) -> PendulumConfig:
         theta=theta,
         phi_dot=check_number(f"{p}.phi_dot", d.get("phi_dot", 0.0)),
         theta_dot=check_number(f"{p}.theta_dot", d.get("theta_dot", 0.0)),
+        locked=locked,
     )
+
+
+def _at_rest_if_locked(path: str, locked: bool, motion: dict[str, float]) -> None:
+    """A locked slosh mass sits at its rest position: every initial angle, offset and rate is 0."""
+    moving = {key: value for key, value in motion.items() if value != 0.0}
+    if locked and moving:
+        key = sorted(moving)[0]
+        raise field_error(f"{path}.{key}", "must be 0 for a locked slosh mass (it is held at rest)", moving[key])
 
 
 def _parse_thruster(k: int, d: Any) -> ThrusterConfig:
@@ -403,11 +418,13 @@ def _parse_thruster(k: int, d: Any) -> ThrusterConfig:
 def _parse_spring_mass(k: int, d: Any) -> SpringMassConfig:
     p = f"spring_masses[{k}]"
     d = check_keys(p, d, {"name", "tank", "mass", "r_PB_B", "direction", "stiffness", "damping", "rho", "rho_dot",
-                          "stiffness_scaling"}, {"name", "mass", "r_PB_B", "direction", "stiffness"})
+                          "stiffness_scaling", "locked"}, {"name", "mass", "r_PB_B", "direction", "stiffness"})
     scaling = d.get("stiffness_scaling", "fixed")
     if scaling not in ("fixed", "mass"):
         raise field_error(f"{p}.stiffness_scaling", "must be fixed or mass", scaling)
     tank = d.get("tank")
+    locked = check_bool(f"{p}.locked", d.get("locked", False))
+    _at_rest_if_locked(p, locked, {key: check_number(f"{p}.{key}", d.get(key, 0.0)) for key in ("rho", "rho_dot")})
     return SpringMassConfig(
         name=check_name(f"{p}.name", d["name"]),
         tank=None if tank is None else check_name(f"{p}.tank", tank),
@@ -419,6 +436,7 @@ def _parse_spring_mass(k: int, d: Any) -> SpringMassConfig:
         rho=check_number(f"{p}.rho", d.get("rho", 0.0)),
         rho_dot=check_number(f"{p}.rho_dot", d.get("rho_dot", 0.0)),
         stiffness_scaling=scaling,
+        locked=locked,
     )
 
 

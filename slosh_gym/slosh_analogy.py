@@ -11,6 +11,10 @@ cylinder of radius R (xi = 1.8412, the first root of J1'(xi) = 0)::
 The rest of the liquid, m0 = mL - m1, is rigid; it sits at H0 = -m1 (H1 - L1) / m0 above the
 liquid CoM, so that the analogy keeps the liquid's centre of mass. Used to derive the
 ``kick_stage`` preset (docs/presets.md).
+
+``spinning_ring``: the liquid of a spinning sphere without gravity, thrown against the wall into
+a ring outside a coaxial cylindrical free surface; its geometry sets the ``spin_stage`` preset's
+pendulum radius (docs/presets.md).
 """
 
 from __future__ import annotations
@@ -45,3 +49,24 @@ def cylinder_first_mode(radius: float, height: float, density: float) -> FirstMo
     hinge = 0.5 * height - radius / XI_11 * (math.tanh(0.5 * k) - 1.0 / math.sinh(k))
     rigid = liquid - slosh
     return FirstMode(liquid, slosh, length, hinge, rigid, -slosh * (hinge - length) / rigid)
+
+
+@dataclass(frozen=True)
+class SpinningRing:
+    """Liquid of a spinning sphere of radius R at a fill fraction f, held by the centrifugal field
+    against the wall: the sphere outside a coaxial cylinder of radius a (the free surface)."""
+
+    # a = R sqrt(1 - f^(2/3)), from the ring's volume (4 pi / 3) (R^2 - a^2)^(3/2) = f (4 pi / 3) R^3
+    free_surface_radius: float
+    radius_of_gyration: float  # about the spin axis: k^2 = R^2 - (3/5) (R^2 - a^2)
+
+
+def spinning_ring(radius: float, fill: float) -> SpinningRing:
+    """The ring's free surface and its radius of gyration about the spin axis (integrals over the
+    ring of height 2 sqrt(R^2 - r^2) at the axial distance r, a <= r <= R)."""
+    if not (math.isfinite(radius) and radius > 0.0):
+        raise ValueError(f"spinning_ring: radius must be a finite number > 0 (got {radius!r})")
+    if not (math.isfinite(fill) and 0.0 < fill <= 1.0):
+        raise ValueError(f"spinning_ring: fill must lie in (0, 1] (got {fill!r})")
+    s = fill ** (2.0 / 3.0) * radius * radius  # R^2 - a^2
+    return SpinningRing(math.sqrt(radius * radius - s), math.sqrt(radius * radius - 0.6 * s))

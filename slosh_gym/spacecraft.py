@@ -75,6 +75,15 @@ def build_arrays(cfg: SpacecraftConfig) -> tuple[np.ndarray, np.ndarray, np.ndar
     return ip, p, x
 
 
+def mass_summary(p: np.ndarray, ip: np.ndarray, x: np.ndarray) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
+    """(mass [kg], r_CB_B [m], inertia about B, about the CoM [kg m^2]) of the spacecraft at the
+    state x, slosh masses where they are (parallel-axis theorem on the core's sums)."""
+    out = np.zeros(13)
+    mass_properties(p, ip, x, out)
+    m, c, i_b = out[0], out[1:4], out[4:].reshape(3, 3)
+    return float(m), c, i_b, i_b - m * (np.dot(c, c) * np.eye(3) - np.outer(c, c))
+
+
 TANK_FED_TYPES = tuple(kind for kind in EFFECTORS if kind.TANK_FED)
 
 
@@ -192,11 +201,8 @@ class Spacecraft:
 
     def mass_properties(self) -> dict[str, Any]:
         """mass [kg], r_CB_B [m], I_sc_B about B and I_sc_C about the CoM [kg m^2]."""
-        out = np.zeros(13)
-        mass_properties(self.p, self.ip, self.x, out)
-        m, c, i_b = out[0], out[1:4], out[4:].reshape(3, 3)
-        i_c = i_b - m * (np.dot(c, c) * np.eye(3) - np.outer(c, c))
-        return {"mass": float(m), "r_CB_B": c.copy(), "I_sc_B": i_b.copy(), "I_sc_C": i_c}
+        m, c, i_b, i_c = mass_summary(self.p, self.ip, self.x)
+        return {"mass": m, "r_CB_B": c, "I_sc_B": i_b, "I_sc_C": i_c}
 
     @property
     def sigma_BN(self) -> np.ndarray:

@@ -47,7 +47,7 @@ def test_feedforward_cancels_the_engine_torque_about_the_com(env_id: str, kwargs
         torque = np.cross(np.asarray(engine.r_ThB_B) - out[1:4], engine.max_thrust * np.asarray(engine.direction))
         assert np.linalg.norm(torque) > 1e-3
         exact = obs.astype(float)[None]  # the fuel state without the observation's float32 rounding
-        exact[0, fuel] = sc.tank_masses() / capacity
+        exact[0, fuel] = sc.propellant_masses() / capacity
         np.testing.assert_allclose(policy.feedforward(exact)[0], -torque, rtol=0.0, atol=1e-12 * np.abs(torque).max())
         obs, *_ = env.step(policy.act(obs, env))
 

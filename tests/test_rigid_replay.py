@@ -26,7 +26,8 @@ def _episode_start(env: PointingEnv) -> dict[str, np.ndarray]:
 def test_rigid_equivalent_draws_the_same_episodes(env_cls: type[PointingEnv], spacecraft: str | None) -> None:
     sloshing = env_cls(spacecraft=spacecraft)
     rigid = env_cls(spacecraft=spacecraft, slosh=False)
-    assert rigid.model.n_pend == 0 < sloshing.model.n_pend
+    assert rigid.model.n_pend == sloshing.model.n_pend > 0
+    assert all(pc.locked for pc in rigid.model.spacecraft_config.pendulums)
     for k in range(3):  # seeded once: the streams must stay aligned from episode to episode
         sloshing.reset(seed=7 if k == 0 else None)
         rigid.reset(seed=7 if k == 0 else None)

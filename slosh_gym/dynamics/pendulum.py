@@ -22,6 +22,11 @@ components given for the configured mass m_j,ref. While a slosh mass depletes it
 scales with it (the mode keeps its damping ratio); a fixed D would make the mode's rate D/m_j
 unbounded as m_j -> 0 and any fixed-step integrator unstable near burnout. Without depletion
 m_j = m_j,ref and this is exactly the erratum's form.
+
+A locked pendulum (``locked``, the rigid reference of a task's ``slosh: false``) holds its mass
+at rest on pHat_01 (phi = theta = 0): a point mass fixed in B that still depletes with its tank,
+so the two vehicles have the same mass properties at every fill. Its angles never move (zero
+a, b, c in Eqs. 77, 78) and it adds the full point-mass blocks to the hub's mass matrix.
 """
 
 from __future__ import annotations
@@ -37,12 +42,13 @@ from slosh_gym.dynamics.jit import inline as jit
 CONFIG_FIELD = "pendulums"  # the SpacecraftConfig section of this effector type
 TANK_FED = True  # its mass is propellant of the tank it links to, and depletes with it
 # p: l, d(3) = r_HB_B (hinge = tank centre T), D_B(9) damping matrix in B [N s/m] at the
-# reference (configured) slosh mass, that reference mass [kg]
+# reference (configured) slosh mass, that reference mass [kg], locked (1.0: held at rest in B)
 P_PEND_L = 0
 P_PEND_D = 1
 P_PEND_DAMP = 4
 P_PEND_MASS_REF = 13
-P_SIZE = 14
+P_PEND_LOCKED = 14
+P_SIZE = 15
 P_ANCHOR = P_PEND_D  # the point the slosh mass moves about (drawn by the renderer)
 # x: phi, theta, phiDot, thetaDot, mass
 X_PEND_PHI = 0
@@ -120,6 +126,8 @@ def system_terms(p, po, x, xo, co, link, u, uo, omega, mdot, w, wo):
     as vectors), its blocks of the mass matrix (C = B^T) and its right-hand sides (Eqs. 72, 73)."""
     m = x[xo + X_PEND_MASS]
     length, ct, st, e_phi, e_th, r, lp, lpp0 = kinematics(p, po, x, xo, co)
+    if p[po + P_PEND_LOCKED] != 0.0:
+        return locked_terms(m, mdot, r, omega, w, wo)
     phid = x[xo + X_PEND_PHIDOT]
     # acceleration of the mass at zero rDDot_BN, omegaDot: [w~][w~] r_PcB + 2 [w~] l' (Eq. 35, 47;
     # erratum, docs/physics.md: the centripetal term of Eqs. 55/61 is [w~][w~] l_j, not [w~] l_j)
@@ -153,6 +161,19 @@ def system_terms(p, po, x, xo, co, link, u, uo, omega, mdot, w, wo):
     rpp0 = v.add(lpp0, v.scale(length, v.add(v.scale(c_phi, e_phi), v.scale(c_th, e_th))))
     dvT, dvR = moving_mass.relative_motion_rhs(m, mdot, r, lp, rpp0, omega)
     return s, sp, h, hp, A, B, D, dvT, dvR
+
+
+@jit
+def locked_terms(m, mdot, r, omega, w, wo):
+    """``system_terms`` of a locked pendulum: a point mass at r fixed in B (l' = l'' = 0), zero
+    a, b, c so that its angles stay put."""
+    for k in range(W_MOTION):
+        w[wo + k] = 0.0
+    v.store3(w, wo + W_MOTION, r)
+    v.store3(w, wo + W_MOTION + 3, v.ZERO3)
+    s, sp, h, hp = moving_mass.hub_terms(m, mdot, r, v.ZERO3, omega)
+    A, B, D = moving_mass.point_blocks(m, r)
+    return s, sp, h, hp, A, B, D, v.ZERO3, v.ZERO3
 
 
 @jit
@@ -235,5 +256,6 @@ def pack(cfg, p, x, c):
     # D is given in P0 components; the core uses [D_B] = [B P0] [D] [P0 B], fixed in B
     p[P_PEND_DAMP:P_PEND_DAMP + 9] = (frame.T @ np.asarray(cfg.damping) @ frame).ravel()
     p[P_PEND_MASS_REF] = cfg.mass
+    p[P_PEND_LOCKED] = 1.0 if cfg.locked else 0.0
     x[:] = cfg.phi, cfg.theta, cfg.phi_dot, cfg.theta_dot, cfg.mass
     c[:] = frame.ravel()

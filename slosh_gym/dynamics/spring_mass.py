@@ -41,13 +41,15 @@ from slosh_gym.dynamics.jit import inline as jit
 
 CONFIG_FIELD = "spring_masses"
 TANK_FED = True
-# p: k [N/m], c [N s/m], r_PB_B(3) rest point, pHat_B(3) unit direction, m_ref [kg] (0: fixed k, c)
+# p: k [N/m], c [N s/m], r_PB_B(3) rest point, pHat_B(3) unit direction, m_ref [kg] (0: fixed k, c),
+# locked (1.0: held at its rest point, a point mass fixed in B that depletes with its tank)
 P_SPRING_K = 0
 P_SPRING_C = 1
 P_SPRING_R_PB = 2
 P_SPRING_DIR = 5
 P_SPRING_M_REF = 8
-P_SIZE = 9
+P_SPRING_LOCKED = 9
+P_SIZE = 10
 P_ANCHOR = P_SPRING_R_PB
 # x: rho [m], rhoDot [m/s], mass [kg]
 X_SPRING_RHO = 0
@@ -94,6 +96,12 @@ def system_terms(p, po, x, xo, co, link, u, uo, omega, mdot, w, wo):
     r_PcB, r', b_rho and c_rho in w[wo:]."""
     m = x[xo + X_SPRING_MASS]
     e, r, rp = position(p, po, x, xo)
+    if p[po + P_SPRING_LOCKED] != 0.0:  # at rest at r_PB (rho = rhoDot = 0): the full point-mass blocks
+        v.store3(w, wo + W_MOTION, r)
+        v.store3(w, wo + W_MOTION + 3, v.ZERO3)
+        s, sp, h, hp = moving_mass.hub_terms(m, mdot, r, v.ZERO3, omega)
+        A, B, D = moving_mass.point_blocks(m, r)
+        return s, sp, h, hp, A, B, D, v.ZERO3, v.ZERO3
     inv_m = 1.0 / m if m > 0.0 else 0.0
     k, c = stiffness(p, po, m)
     spring = -k * x[xo + X_SPRING_RHO] - c * x[xo + X_SPRING_RHODOT]
@@ -112,9 +120,10 @@ def system_terms(p, po, x, xo, co, link, u, uo, omega, mdot, w, wo):
 
 @jit
 def derivatives(p, po, x, xo, co, link, u, uo, w, wo, rDDot_BN_B, omegaDot_BN_B, mdot, xdot):
-    """rho' = rhoDot, rhoDot' = -pHat.rDDot + b_rho.omegaDot + c_rho, m' = mdot (zero when massless)."""
+    """rho' = rhoDot, rhoDot' = -pHat.rDDot + b_rho.omegaDot + c_rho, m' = mdot (zero when massless
+    or locked)."""
     xdot[xo + X_SPRING_MASS] = mdot
-    if x[xo + X_SPRING_MASS] > 0.0:
+    if x[xo + X_SPRING_MASS] > 0.0 and p[po + P_SPRING_LOCKED] == 0.0:
         xdot[xo + X_SPRING_RHO] = x[xo + X_SPRING_RHODOT]
         xdot[xo + X_SPRING_RHODOT] = (v.dot(v.load3(w, wo + W_B), omegaDot_BN_B) + w[wo + W_C]
                                       - v.dot(v.load3(p, po + P_SPRING_DIR), rDDot_BN_B))
@@ -152,6 +161,7 @@ def pack(cfg, p, x, c):
     p[P_SPRING_R_PB:P_SPRING_R_PB + 3] = cfg.r_PB_B
     p[P_SPRING_DIR:P_SPRING_DIR + 3] = cfg.direction
     p[P_SPRING_M_REF] = cfg.mass if cfg.stiffness_scaling == "mass" else 0.0
+    p[P_SPRING_LOCKED] = 1.0 if cfg.locked else 0.0
     x[:] = cfg.rho, cfg.rho_dot, cfg.mass
 
 
@@ -163,7 +173,7 @@ RK4_STABLE = 2.78
 def step_limits(p: np.ndarray, ip: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(largest stable RK4 step [s], |lambda| [1/s], mass [kg]) of every spring mass's mode
     m rho'' + c rho' + k rho = 0 at the state ``x`` (p, x: one spacecraft's, or a batch's with a
-    leading axis); inf for a massless spring mass, which has no dynamics."""
+    leading axis); inf for a massless or locked spring mass, which has no dynamics."""
     from slosh_gym.dynamics.registry import SPRING_MASS
 
     rows = L.table(ip, SPRING_MASS)
@@ -176,5 +186,5 @@ def step_limits(p: np.ndarray, ip: np.ndarray, x: np.ndarray) -> tuple[np.ndarra
         half = c / (2.0 * m)
         # the eigenvalues -c/2m +- sqrt((c/2m)^2 - k/m): |lambda| = sqrt(k/m) while underdamped
         rate = np.where(half * half > k / m, half + np.sqrt(np.maximum(half * half - k / m, 0.0)), np.sqrt(k / m))
-        rate = np.where(m > 0.0, rate, 0.0)
+        rate = np.where((m > 0.0) & (p[..., po + P_SPRING_LOCKED] == 0.0), rate, 0.0)
         return np.where(rate > 0.0, RK4_STABLE / rate, np.inf), rate, m

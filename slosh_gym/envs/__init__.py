@@ -1,5 +1,5 @@
 """Gymnasium environments over the physics core: ``PointingEnv``, ``BurnEnv``,
-``ThrustSteeringEnv``, ``PitchProgramEnv``, each in its own module with its task's ``TaskSpec``
+``ThrustSteeringEnv``, ``PitchProgramEnv``, ``SpinNutationEnv``, each in its own module with its task's ``TaskSpec``
 and native vector environment (a ``slosh_gym.envs.vector.SloshVectorEnv``); the
 stable-baselines3 adapter is in ``slosh_gym.envs.sb3``.
 
@@ -10,6 +10,7 @@ config in ``slosh_gym/configs/tasks/``, one line in ``slosh_gym.ENVIRONMENTS`` a
 from slosh_gym.envs.burn import BurnEnv
 from slosh_gym.envs.pitch_program import PitchProgramEnv
 from slosh_gym.envs.pointing import PointingEnv
+from slosh_gym.envs.spin import SpinNutationEnv
 from slosh_gym.envs.steering import ThrustSteeringEnv
 
-__all__ = ["BurnEnv", "PitchProgramEnv", "PointingEnv", "ThrustSteeringEnv"]
+__all__ = ["BurnEnv", "PitchProgramEnv", "PointingEnv", "SpinNutationEnv", "ThrustSteeringEnv"]

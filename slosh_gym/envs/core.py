@@ -37,12 +37,13 @@ from slosh_gym.spacecraft import (
     DynamicsDivergedError,
     Spacecraft,
     build_arrays,
+    mass_summary,
     spring_step_error,
     state_block,
-    tank_fed_masses,
 )
 
 DEG = math.pi / 180.0
+RPM = 2.0 * math.pi / 60.0  # rad/s per rev/min
 SLOSH_KEY = "slosh_angles_deg"
 TERMINATION_KEY = "termination"
 # diagnostics (fields of kernels.OUTPUT) every task reports at each reset and step
@@ -62,17 +63,15 @@ class TaskSpec:
     observation: Callable[[TaskModel], Sequence[Entry]]  # the observation table
     diagnostics: tuple[str, ...] = DIAGNOSTICS  # info keys beyond the reward terms (fields of kernels.OUTPUT)
     steering: bool = False  # the task has a steering section (manoeuvres of the commanded direction)
+    spin: bool = False  # the task has a spin section (spin and nutation drawn at reset; kernels.SPIN_AXIS)
 
 
-def rigid_propellant(cfg: SpacecraftConfig) -> SpacecraftConfig:
-    """The spacecraft with each tank-fed (slosh) mass frozen into its tank's propellant (those
-    not attached to a tank are removed)."""
-    extra = {t.name: 0.0 for t in cfg.tanks}
-    for mass in tank_fed_masses(cfg):
-        if mass.tank is not None:
-            extra[mass.tank] += mass.mass
-    tanks = tuple(replace(t, propellant_mass=t.propellant_mass + extra[t.name]) for t in cfg.tanks)
-    return cfg.with_(tanks=tanks, **{kind.CONFIG_FIELD: () for kind in TANK_FED_TYPES})
+def rigid_reference(cfg: SpacecraftConfig) -> SpacecraftConfig:
+    """The spacecraft with every slosh mass locked at its rest position (``slosh: false``): the
+    same mass properties as the sloshing spacecraft at rest, at every fill, as the locked masses
+    still deplete with their tanks."""
+    return cfg.with_(**{kind.CONFIG_FIELD: tuple(replace(mass, locked=True) for mass in getattr(cfg, kind.CONFIG_FIELD))
+                        for kind in TANK_FED_TYPES})
 
 
 def _unit(rng: np.random.Generator, n: int) -> np.ndarray:
@@ -86,13 +85,13 @@ class TaskModel:
     def __init__(self, task: TaskConfig, spec: TaskSpec) -> None:
         self.spec = spec
         self.env_id = env_id = spec.env_id
-        for section, wanted in (("burn", spec.burn), ("steering", spec.steering)):
+        for section, wanted in (("burn", spec.burn), ("steering", spec.steering), ("spin", spec.spin)):
             if wanted and getattr(task, section) is None:
                 raise ValueError(f"task.{section}: {env_id} needs a {section} section")
             if not wanted and getattr(task, section) is not None:
                 raise ValueError(f"task.{section}: {env_id} takes no {section} section")
         self.task = task
-        self.spacecraft_config = task.spacecraft if task.slosh else rigid_propellant(task.spacecraft)
+        self.spacecraft_config = task.spacecraft if task.slosh else rigid_reference(task.spacecraft)
         sc = self.spacecraft_config
         self.ip, self.p0, self.x0 = build_arrays(sc)
         self.n_pend, self.n_tank = len(sc.pendulums), len(sc.tanks)
@@ -130,9 +129,10 @@ class TaskModel:
         self.constants = self._constants(n_torque)
         self.rest = np.array([pc.pHat_0[0] for pc in sc.pendulums], dtype=float).reshape(-1)
         self.spring_names = [c.name for c in sc.spring_masses]
-        # the rigid equivalent draws (and drops) the sloshing spacecraft's pendulum values: same episode per seed
-        self.n_pend_drawn = len(task.spacecraft.pendulums)
-        self.randomizer = Randomizer(task.randomization, sc, self.ip, self.p0, self.x0, self.n_pend_drawn)
+        # the rigid reference draws the sloshing spacecraft's initial rod angles and rates too (and keeps its
+        # locked rods at rest): same episode per seed
+        self.n_pend_moving = self.n_pend if task.slosh else 0
+        self.randomizer = Randomizer(task.randomization, sc, self.ip, self.p0, self.x0)
         pend = state_block(self.ip, PENDULUM, pendulum.X_SIZE)
         self._i_pend_angles = pend[:, [pendulum.X_PEND_PHI, pendulum.X_PEND_THETA]]
         self._i_pend_rates = pend[:, [pendulum.X_PEND_PHIDOT, pendulum.X_PEND_THETADOT]]
@@ -177,6 +177,13 @@ class TaskModel:
             tc["manoeuvre_step"][0, k] = round(m.time / task.control_period)
             tc["manoeuvre_angle"][0, k] = m.angle_deg * DEG
             tc["manoeuvre_ramp"][0, k] = round(m.duration / task.control_period)
+        if task.spin is not None:
+            spin = task.spin
+            tc["max_nutation"] = spin.max_nutation_deg * DEG
+            tc["transverse_scale"] = spin.transverse_rate_scale_deg_s * DEG
+            tc["spin_scale"] = spin.spin_rate_scale_rpm * RPM
+            i_c = mass_summary(self.p0, self.ip, self.x0)[3]
+            tc["spin_inertia"] = 0.5 * (i_c[0, 0] + i_c[1, 1]), i_c[2, 2]
         write_desaturation(tc, task.desaturation, self.spacecraft_config, self.engine)
         self.observation.write_offsets(tc)
         return tc
@@ -214,9 +221,9 @@ class TaskModel:
         q_br = (math.cos(half), *(math.sin(half) * _unit(rng, 3)))
         x[L.X_SIGMA_BN:L.X_SIGMA_BN + 3] = K.quat_to_mrp(K.quat_mul(q_rn, q_br))
         x[L.X_OMEGA_BN_B:L.X_OMEGA_BN_B + 3] = _unit(rng, 3) * (DEG * rng.uniform(0.0, init.max_rate_deg_s))
-        shape, n = (self.n_pend_drawn, 2), self.n_pend
-        x[self._i_pend_angles] = rng.uniform(-init.slosh_angle_deg, init.slosh_angle_deg, shape)[:n] * DEG
-        x[self._i_pend_rates] = rng.uniform(-init.slosh_rate_deg_s, init.slosh_rate_deg_s, shape)[:n] * DEG
+        shape, n = (self.n_pend, 2), self.n_pend_moving
+        x[self._i_pend_angles[:n]] = rng.uniform(-init.slosh_angle_deg, init.slosh_angle_deg, shape)[:n] * DEG
+        x[self._i_pend_rates[:n]] = rng.uniform(-init.slosh_rate_deg_s, init.slosh_rate_deg_s, shape)[:n] * DEG
         ep["q_RN"] = q_rn
         if self.engine >= 0:
             ep["d_N"] = K.quat_rotate(q_rn, tuple(self.axis))
@@ -224,10 +231,24 @@ class TaskModel:
             u[L.U_THROTTLE + self.engine] = task.burn.throttle
         if task.steering is not None:
             ep["turn_axis_N"] = K.quat_rotate(q_rn, tuple(self._turn_axis_B(rng)))
+        if task.spin is not None:
+            self._spin_up(rng, p, x)
         ep["prop0"] = K.propellant_total(p, self.ip, x)
         stiff = self.stiff_springs(p, x)
         if stiff:
             raise ValueError(f"{stiff} (this episode's draw: task.randomization, e.g. its fill_fraction)")
+
+    def _spin_up(self, rng: np.random.Generator, p: np.ndarray, x: np.ndarray) -> None:
+        """Body rates of the drawn spin rate omega_3, nutation angle theta and phase phi (drawn last,
+        in this order): the angular momentum about the CoM, I_C omega, lies at theta from b3 with its
+        transverse part at phi from b1 (exact for the drawn vehicle: its slosh masses are at rest in B)."""
+        spin = self.task.spin
+        rate = rng.uniform(*spin.spin_rate_rpm) * RPM
+        theta = rng.uniform(*spin.nutation_deg) * DEG
+        phase = rng.uniform(*spin.phase_deg) * DEG
+        h_dir = np.array([math.sin(theta) * math.cos(phase), math.sin(theta) * math.sin(phase), math.cos(theta)])
+        omega = np.linalg.solve(mass_summary(p, self.ip, x)[3], h_dir)
+        x[L.X_OMEGA_BN_B:L.X_OMEGA_BN_B + 3] = omega * (rate / omega[2])
 
     def stiff_springs(self, p: np.ndarray, x: np.ndarray) -> str | None:
         """What is wrong when a spring mass's mode (its tank drained) outgrew the integrator step,

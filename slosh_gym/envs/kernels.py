@@ -65,15 +65,16 @@ drop_stale_cache(Path(__file__).resolve().parent, CORE_DIR.glob("*.py"), "envs")
 if "NUMBA_THREADING_LAYER" not in os.environ:
     nb.config.THREADING_LAYER = "workqueue"
 
-# what the task steers: B onto a target attitude R, or the thrust axis onto a commanded direction
-ATTITUDE, THRUST_AXIS = 0, 1
+# what the task steers: B onto a target attitude R, the thrust axis onto a commanded direction, or the
+# spin axis b3 onto the angular momentum (nutation control)
+ATTITUDE, THRUST_AXIS, SPIN_AXIS = 0, 1, 2
 # how a thruster's action component a in [-1, 1] becomes its throttle
 AFFINE, POSITIVE = 0, 1  # (a + 1) / 2 (-1 is off; v0 tasks) | max(a, 0) (0 and below are off)
 THRUSTER_ACTIONS = {"affine": AFFINE, "positive": POSITIVE}
 
 # termination codes; TERMINATIONS[code] is the name reported in info["termination"]
-NOT_DONE, RATE_LIMIT, PROPELLANT_EXHAUSTED, BURN_COMPLETE = 0, 1, 2, 3
-TERMINATIONS = ("", "rate_limit", "propellant_exhausted", "burn_complete")
+NOT_DONE, RATE_LIMIT, PROPELLANT_EXHAUSTED, BURN_COMPLETE, NUTATION_LIMIT = 0, 1, 2, 3, 4
+TERMINATIONS = ("", "rate_limit", "propellant_exhausted", "burn_complete", "nutation_limit")
 
 # what the kernels can observe; a task's observation table picks from these by name
 OBSERVABLES = (
@@ -86,6 +87,9 @@ OBSERVABLES = (
     "previous_action",  # (A) the clipped action of the last step (zeros after a reset)
     "slosh",  # (6P) privileged: per pendulum, rod direction in B, rod rate / (length slosh_rate)
     "wheel_speeds",  # (W) per reaction wheel: speed relative to B / max speed, clipped
+    "transverse_rate",  # (2) omega_1, omega_2 / transverse_scale, clipped (SPIN_AXIS tasks)
+    "spin_rate",  # (1) omega_3 / spin_scale, clipped
+    "nutation_estimate",  # (1) atan(I_t |omega_t| / (I_3 omega_3)) / max_nutation, nominal inertia, clipped
 )
 
 # task constants, by name
@@ -129,6 +133,11 @@ TASK = np.dtype([
     ("desat_couple_torque", np.float64, 6),  # [N m] that couple's torque about its axis
     ("desat_torque", np.float64, (3, MAX_DESATURATION_THRUSTERS)),  # [N m] each thruster's at full throttle
     ("wheel_pinv", np.float64, (MAX_WHEELS, 3)),  # G^+ of the spin axes
+    # nutation control (SPIN_AXIS tasks)
+    ("max_nutation", np.float64),  # [rad] termination bound and the attitude term's scale
+    ("transverse_scale", np.float64),  # [rad/s] observation scale of omega_1, omega_2
+    ("spin_scale", np.float64),  # [rad/s] observation scale of omega_3
+    ("spin_inertia", np.float64, 2),  # [kg m^2] nominal transverse and spin moments about the CoM (the estimate's)
     *((f"o_{name}", np.int64) for name in OBSERVABLES),  # offset of the entry in obs, -1: not observed
 ])
 
@@ -159,6 +168,7 @@ OUTPUT = np.dtype([
     ("manoeuvre", np.float64),  # manoeuvres of the commanded direction started so far
     ("desaturating", np.float64),  # 1 while the momentum desaturation fires (this step's inputs)
     ("desaturation_propellant_kg", np.float64),  # commanded to its thrusters since reset
+    ("nutation_deg", np.float64),  # angle of b3 from the angular momentum about the CoM [deg] (SPIN_AXIS tasks)
     ("termination", np.int64),  # termination code
 ])
 
@@ -375,6 +385,26 @@ def steering_error(t, ep, q_bn, d_n, obs):
 
 
 @inline
+def observe_spin(t, p, ip, x, u, q_bn, omega, obs):
+    """Nutation angle [rad] of b3 from the angular momentum about the system CoM; observes the
+    transverse and spin rates and the flight computer's nutation estimate from the rates and the
+    nominal inertia, atan(I_t |omega_t| / (I_3 omega_3)) (exact for an axisymmetric rigid body)."""
+    em = np.empty(12)
+    energy_momentum(p, ip, x, u, np.empty(work_size(ip)), em)
+    h_b = quat_rotate(quat_conj(q_bn), (em[5], em[6], em[7]))
+    transverse = math.hypot(omega[0], omega[1])
+    if t.o_transverse_rate >= 0:
+        for k in range(2):
+            obs[t.o_transverse_rate + k] = clip(omega[k] / t.transverse_scale, -1.0, 1.0)
+    if t.o_spin_rate >= 0:
+        obs[t.o_spin_rate] = clip(omega[2] / t.spin_scale, -1.0, 1.0)
+    if t.o_nutation_estimate >= 0:
+        estimate = math.atan2(t.spin_inertia[0] * transverse, t.spin_inertia[1] * omega[2])
+        obs[t.o_nutation_estimate] = clip(estimate / t.max_nutation, -1.0, 1.0)
+    return math.atan2(math.hypot(h_b[0], h_b[1]), h_b[2])
+
+
+@inline
 def observe_fuel(t, p, ip, w, f, obs):
     """Propellant on board [kg]; observes each tank's fill fraction. ``w[f + nt + i]`` is tank
     i's propellant (own mass plus its slosh masses) from ``propellant_flows``."""
@@ -422,8 +452,8 @@ def effort_propellant(t, p, ip, u, a, agent_thr):
 
 
 @inline
-def termination(t, ip, w, f, agent_thr, rate, step):
-    """Termination code of the current state."""
+def termination(t, ip, w, f, agent_thr, rate, step, angle):
+    """Termination code of the current state (``angle``: the error, for SPIN_AXIS the nutation)."""
     nt = count(ip, TANK)
     dry = True
     for k in range(agent_thr.shape[0]):
@@ -431,6 +461,8 @@ def termination(t, ip, w, f, agent_thr, rate, step):
             dry = False
     if rate > t.max_rate:
         return RATE_LIMIT
+    if t.target == SPIN_AXIS and angle > t.max_nutation:
+        return NUTATION_LIMIT
     if t.burn_steps > 0 and step >= t.burn_steps:
         return BURN_COMPLETE
     if (t.dry_ends == 1 and dry) or (t.engine >= 0 and w[f + nt + link(ip, THRUSTER, t.engine)] <= 0.0):
@@ -441,14 +473,16 @@ def termination(t, ip, w, f, agent_thr, rate, step):
 @inline
 def reward(t, out, angle, rate, effort, commanded, code):
     """The reward terms and their sum into out."""
-    out.reward_attitude = t.w_attitude * (1.0 - angle / math.pi)
+    scale = t.max_nutation if t.target == SPIN_AXIS else math.pi  # the error's range
+    out.reward_attitude = t.w_attitude * (1.0 - angle / scale)
     out.reward_rate = -t.w_rate * (rate / t.max_rate) ** 2
     out.reward_effort = -t.w_effort * effort
     out.reward_propellant = -t.w_propellant * commanded
     floor = t.precision_floor
-    out.reward_precision = t.w_precision * math.log(math.pi / max(angle, floor)) / math.log(math.pi / floor)
+    out.reward_precision = t.w_precision * math.log(scale / max(angle, floor)) / math.log(scale / floor)
     out.reward_bonus = t.bonus if angle < t.tolerance else 0.0
-    out.reward_termination = -t.penalty if code == RATE_LIMIT or code == PROPELLANT_EXHAUSTED else 0.0
+    out.reward_termination = (-t.penalty if code == RATE_LIMIT or code == PROPELLANT_EXHAUSTED or code == NUTATION_LIMIT
+                              else 0.0)
     out.reward = (0.0 + out.reward_attitude + out.reward_rate + out.reward_effort + out.reward_propellant
                   + out.reward_precision + out.reward_bonus + out.reward_termination)
 
@@ -460,7 +494,10 @@ def evaluate(p, ip, x, u, ep, a, tc, agent_thr, rest, obs, out, slosh):
     omega = v.load3(x, X_OMEGA_BN_B)
     q_bn = mrp_to_quat(v.load3(x, X_SIGMA_BN))
     d_n, started = commanded_direction(t, ep)
-    angle = steering_error(t, ep, q_bn, d_n, obs)
+    if t.target == SPIN_AXIS:
+        angle = observe_spin(t, p, ip, x, u, q_bn, omega, obs)
+    else:
+        angle = steering_error(t, ep, q_bn, d_n, obs)
     if t.o_commanded_rate >= 0:
         rate_b = quat_rotate(quat_conj(q_bn), commanded_rate(t, ep))
         for k in range(3):
@@ -469,6 +506,8 @@ def evaluate(p, ip, x, u, ep, a, tc, agent_thr, rest, obs, out, slosh):
         for k in range(3):
             obs[t.o_rate + k] = clip(omega[k] / t.max_rate, -1.0, 1.0)
     rate = math.sqrt(v.dot(omega, omega))
+    if t.target == SPIN_AXIS:  # the rate terms and bound are on the transverse rate, never on the spin
+        rate = math.hypot(omega[0], omega[1])
     w = np.empty(work_size(ip))
     f = propellant_flows(p, ip, x, u, w)
     prop = observe_fuel(t, p, ip, w, f, obs)
@@ -485,7 +524,7 @@ def evaluate(p, ip, x, u, ep, a, tc, agent_thr, rest, obs, out, slosh):
                                              / p[p_of(ip, REACTION_WHEEL, k) + P_RW_OMEGA_MAX], -1.0, 1.0)
 
     effort, commanded = effort_propellant(t, p, ip, u, a, agent_thr)
-    code = termination(t, ip, w, f, agent_thr, rate, step)
+    code = termination(t, ip, w, f, agent_thr, rate, step, angle)
     reward(t, out, angle, rate, effort, commanded, code)
     out.attitude_error_deg = RAD2DEG * angle
     out.rate_deg_s = RAD2DEG * rate
@@ -494,6 +533,8 @@ def evaluate(p, ip, x, u, ep, a, tc, agent_thr, rest, obs, out, slosh):
     out.desaturating = ep.desaturating
     out.desaturation_propellant_kg = ep.desat_propellant
     out.termination = code
+    if t.target == SPIN_AXIS:
+        out.nutation_deg = RAD2DEG * angle
     if t.engine >= 0:
         dv = v.sub(com_velocity(p, ip, x, u), v.load3(ep.v_C0, 0))
         out.delta_v_achieved = math.sqrt(v.dot(dv, dv))

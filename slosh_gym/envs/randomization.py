@@ -7,11 +7,10 @@ trip costs milliseconds; this costs microseconds). Ranges are uniform; disabled 
 sets every tank-fed (slosh) mass at its share of its tank, pendulums and spring masses alike;
 the slosh-mass scale applies to the pendulums.
 
-The per-pendulum draws are made for ``drawn_pendulums`` pendulums (default: the spacecraft's
-own). The rigid equivalent of a spacecraft (``slosh: false``, no pendulums) passes the sloshing
-spacecraft's count and discards those draws, so that one seed gives both vehicles the same
-random stream: the same fills, inertia, CoM offset, torque and thrust scales and, after the
-randomiser, the same target and initial attitude.
+The rigid reference of a spacecraft (``slosh: false``) has the same slosh masses, locked at
+rest, so one seed gives both vehicles the same draws: the same fills, slosh masses and rod
+lengths (so the same mass properties), inertia, CoM offset, torque and thrust scales and, after
+the randomiser, the same target and initial attitude.
 """
 
 from __future__ import annotations
@@ -37,14 +36,10 @@ class Randomizer:
     """Draws the randomised parameters of one spacecraft into its arrays."""
 
     def __init__(self, cfg: RandomizationConfig, spacecraft: SpacecraftConfig, ip: np.ndarray,
-                 p0: np.ndarray, x0: np.ndarray, drawn_pendulums: int | None = None) -> None:
+                 p0: np.ndarray, x0: np.ndarray) -> None:
         self.cfg = cfg
         n_pend, n_tank, n_thr = len(spacecraft.pendulums), len(spacecraft.tanks), len(spacecraft.thrusters)
         self.n_pend, self.n_tank, self.n_thr = n_pend, n_tank, n_thr
-        self.n_drawn = n_pend if drawn_pendulums is None else drawn_pendulums
-        if self.n_drawn != n_pend and n_pend:
-            raise ValueError(f"drawn_pendulums: must be the spacecraft's {n_pend} pendulums, or any count for a "
-                             f"spacecraft without pendulums (got {drawn_pendulums})")
         fed = L.fed_table(ip)
         self.n_fed = len(fed)
         pend_p = L.table(ip, PENDULUM)[:, L.ROW_P]
@@ -93,11 +88,6 @@ class Randomizer:
                         f"inequality of the hub's principal moments (scales {list(corner)}: {eig.tolist()})"
                     )
 
-    def _pendulum_draw(self, rng: np.random.Generator, rng_range: Range | None) -> np.ndarray | None:
-        """One value per drawn pendulum; the spacecraft's own (none for a rigid equivalent)."""
-        values = _draw(rng, rng_range, self.n_drawn)
-        return None if values is None else values[:self.n_pend]
-
     def _inertia(self, scale: np.ndarray) -> np.ndarray:
         d = np.sqrt(scale)
         return self.inertia0 * np.outer(d, d)
@@ -108,7 +98,7 @@ class Randomizer:
         torque_max (3) receives the max torque per body axis."""
         cfg = self.cfg
         fill = _draw(rng, cfg.fill_fraction, self.n_tank)
-        mass_scale = self._pendulum_draw(rng, cfg.slosh_mass_scale)
+        mass_scale = _draw(rng, cfg.slosh_mass_scale, self.n_pend)
         if fill is not None or mass_scale is not None:
             total = self.total0 if fill is None else fill * self.capacity
             pend = self.pend_mass0.copy()
@@ -117,10 +107,10 @@ class Randomizer:
                 pend[:self.n_pend] *= mass_scale  # the pendulums lead the tank-fed table
             x[self.i_pend_mass] = pend
             x[self.i_tank_mass] = total - self._per_tank(pend)
-        length = self._pendulum_draw(rng, cfg.slosh_length_scale)
+        length = _draw(rng, cfg.slosh_length_scale, self.n_pend)
         if length is not None:
             p[self.i_len] = self.length0 * length
-        damping = self._pendulum_draw(rng, cfg.slosh_damping_scale)
+        damping = _draw(rng, cfg.slosh_damping_scale, self.n_pend)
         if damping is not None:
             p[self.i_damp] = self.damp0 * damping[:, None]
         inertia = _draw(rng, cfg.inertia_scale, 3)

@@ -117,6 +117,18 @@ class DesaturationConfig:
 
 
 @dataclass(frozen=True)
+class SpinConfig:
+    """The spin of SloshGym/SpinNutation-v0: drawn at every reset, observed and bounded."""
+
+    spin_rate_rpm: Range  # omega_3 about b3: uniform in [lo, hi]
+    nutation_deg: Range  # angle between b3 and the angular momentum about the CoM: uniform in [lo, hi]
+    phase_deg: Range  # direction of the transverse rate in the b1-b2 plane from b1: uniform in [lo, hi]
+    max_nutation_deg: float  # termination bound (and the reward's nutation scale)
+    transverse_rate_scale_deg_s: float  # observation scale of omega_1, omega_2
+    spin_rate_scale_rpm: float  # observation scale of omega_3
+
+
+@dataclass(frozen=True)
 class TaskConfig:
     name: str
     spacecraft: SpacecraftConfig
@@ -129,13 +141,14 @@ class TaskConfig:
     max_rate_deg_s: float  # observation scale of omega and termination bound
     observe_slosh: bool  # append the slosh state to the observation (privileged critics)
     slosh_rate_scale_deg_s: float  # observation scale of the rod rates
-    slosh: bool  # False: slosh masses frozen into their tanks' propellant (rigid spacecraft)
+    slosh: bool  # False: slosh masses locked at their rest positions (the rigid reference)
     initial: InitialConfig
     reward: RewardConfig
     randomization: RandomizationConfig
     desaturation: DesaturationConfig
     burn: BurnConfig | None
     steering: SteeringConfig | None
+    spin: SpinConfig | None = None
 
     @property
     def substeps(self) -> int:
@@ -325,10 +338,31 @@ def _parse_steering(d: Any, control_period: float, burn: BurnConfig | None) -> S
     return SteeringConfig(manoeuvres=tuple(out))
 
 
+def _parse_spin(d: Any) -> SpinConfig | None:
+    if d is None:
+        return None
+    d = _section("task.spin", d, SpinConfig)
+    p = "task.spin."
+    limit = _between(p + "max_nutation_deg", d["max_nutation_deg"], 1e-6, 89.0)
+    nutation = _range(p + "nutation_deg", d["nutation_deg"], lo=0.0, hi=limit)
+    if nutation is None or nutation[1] >= limit:
+        raise field_error(p + "nutation_deg", f"must be a range [lo, hi] with hi < max_nutation_deg ({limit})",
+                          d["nutation_deg"])
+    spin = _range(p + "spin_rate_rpm", d["spin_rate_rpm"], positive=True)
+    phase = _range(p + "phase_deg", d["phase_deg"], lo=-360.0, hi=360.0)
+    for name, value in (("spin_rate_rpm", spin), ("phase_deg", phase)):
+        if value is None:
+            raise field_error(p + name, "must be a range [lo, hi]", value)
+    return SpinConfig(spin_rate_rpm=spin, nutation_deg=nutation, phase_deg=phase, max_nutation_deg=limit,
+                      transverse_rate_scale_deg_s=check_positive(p + "transverse_rate_scale_deg_s",
+                                                                 d["transverse_rate_scale_deg_s"]),
+                      spin_rate_scale_rpm=check_positive(p + "spin_rate_scale_rpm", d["spin_rate_scale_rpm"]))
+
+
 def parse(data: Mapping[str, Any]) -> TaskConfig:
     """Validate a complete task dict into a ``TaskConfig``."""
     fields = set(TaskConfig.__dataclass_fields__)
-    d = check_keys("task", data, fields, fields - {"burn", "steering"})
+    d = check_keys("task", data, fields, fields - {"burn", "steering", "spin"})
     mode = d["action_mode"]
     if mode not in ACTION_MODES:
         raise field_error("task.action_mode", f"must be one of {list(ACTION_MODES)}", mode)
@@ -360,4 +394,5 @@ def parse(data: Mapping[str, Any]) -> TaskConfig:
         desaturation=_parse_desaturation(d["desaturation"]),
         burn=burn,
         steering=_parse_steering(d.get("steering"), period, burn),
+        spin=_parse_spin(d.get("spin")),
     )

@@ -256,6 +256,11 @@ def build_basilisk(config: Any, dt: float, throttle: Sequence[float] | None = No
 
     for tank in model.tanks:
         sc.addStateEffector(tank)
+    for section in ("pendulums", "spring_masses"):
+        locked = [j for j, mass in enumerate(getattr(cfg, section)) if mass.locked]
+        if locked:
+            raise ValueError(f"{section}[{locked[0]}].locked: Basilisk has no locked slosh mass; compare the "
+                             "sloshing spacecraft")
     for j, pc in enumerate(cfg.pendulums):
         po = sphericalPendulum.SphericalPendulum()
         po.ModelTag = f"pendulum_{pc.name}"

@@ -12,7 +12,7 @@ integrator_dt: 0.2                  # s per RK4 step; control_period must be a w
 max_rate_deg_s: 5.0                 # omega observation scale and termination bound
 observe_slosh: false                # append rod directions and rates (privileged critics)
 slosh_rate_scale_deg_s: 10.0        # observation scale of the rod rates
-slosh: true                         # false: slosh masses frozen into their tanks (rigid spacecraft)
+slosh: true                         # false: slosh masses locked at rest (the rigid reference, same mass properties)
 initial:                            # drawn at every reset
   max_error_deg: 90.0               # rotation of B from the target R: uniform angle, random axis
   max_rate_deg_s: 0.5               # |omega_BN|: uniform magnitude, random direction

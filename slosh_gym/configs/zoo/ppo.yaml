@@ -5,7 +5,9 @@
 #   python -m rl_zoo3.train --algo ppo --env SloshGym/Pointing-v0 --gym-packages slosh_gym --conf-file agents.zoo
 # The v1 envs (same dynamics, positive thruster action, other reward terms) share their v0's
 # settings; ThrustSteering-v0 and PitchProgram-v0 (the kick stage; no tuned run config of their own yet)
-# start from Burn-v0's.
+# start from Burn-v0's. SpinNutation-v0 (30000 steps of 20 ms per episode, nutation time constants of
+# 45-850 s) is an untuned starting point: Burn-v0's settings with a 20 s discount horizon (gamma 0.999)
+# and longer rollouts.
 SloshGym/Pointing-v0: &pointing
   n_envs: 16
   n_timesteps: !!float 3e6
@@ -47,3 +49,20 @@ SloshGym/Burn-v1: *burn
 SloshGym/ThrustSteering-v0: *burn
 
 SloshGym/PitchProgram-v0: *burn
+
+SloshGym/SpinNutation-v0:
+  n_envs: 16
+  n_timesteps: !!float 3e6
+  policy: MlpPolicy
+  normalize: "dict(norm_obs=True, norm_reward=True, clip_obs=10.0, clip_reward=10.0)"
+  n_steps: 1024
+  batch_size: 4096
+  n_epochs: 10
+  gamma: 0.999
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  learning_rate: lin_1e-3
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-0.5)"

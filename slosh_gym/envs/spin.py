@@ -1,0 +1,152 @@
+"""SloshGym/SpinNutation-v0: keep a spinning stage's nutation down while its propellant drains
+the spin's energy (active nutation control)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+from slosh_gym.envs import kernels
+from slosh_gym.envs.core import RPM, SloshEnv, TaskModel, TaskSpec
+from slosh_gym.envs.observation import Entry, fuel_entry, previous_action_entry, slosh_entries
+from slosh_gym.envs.vector import SloshVectorEnv
+
+DIAGNOSTICS = ("nutation_deg", "rate_deg_s", "propellant_used_kg")
+
+
+def observation(m: TaskModel) -> Sequence[Entry]:
+    """SpinNutation-v0's observation table: what a flight computer has (rate gyros, the nutation
+    estimated from them, the propellant gauges, its last command)."""
+    spin = m.task.spin
+    return (
+        Entry("transverse_rate", 2, -1.0, 1.0, math.radians(spin.transverse_rate_scale_deg_s),
+              "omega_1, omega_2 / transverse_rate_scale, clipped [rad/s]"),
+        Entry("spin_rate", 1, -1.0, 1.0, spin.spin_rate_scale_rpm * RPM, "omega_3 / spin_rate_scale, clipped [rad/s]"),
+        Entry("nutation_estimate", 1, 0.0, 1.0, math.radians(spin.max_nutation_deg),
+              "atan(I_t |omega_t| / (I_3 omega_3)) / max_nutation, nominal inertia, clipped [rad]"),
+        fuel_entry(m.n_tank),
+        previous_action_entry(m.n_action),
+        *slosh_entries(m.task, m.n_pend),
+    )
+
+
+SPEC = TaskSpec(env_id="SloshGym/SpinNutation-v0", default_task="spin_nutation", target=kernels.SPIN_AXIS,
+                burn=False, spin=True, observation=observation, diagnostics=DIAGNOSTICS)
+
+
+class SpinNutationEnv(SloshEnv):
+    """
+    ## Description
+
+    Active nutation control of a spinning upper stage. The default spacecraft, the `spin_stage`
+    preset (docs/presets.md), spins at 45-90 rpm about b3, its axis of least inertia (a prolate
+    vehicle: I_3 / I_t = 0.185). A rigid body spinning so keeps its nutation angle, the angle
+    between b3 and the angular momentum H, for ever; the liquid of its main tank does not: it
+    moves in the body and dissipates energy, and at constant |H| a prolate spinner loses energy
+    only by tilting further from H, so the nutation grows exponentially (the energy-sink
+    instability). Uncontrolled, 2 deg become ~9 deg in 300 s at the preset's nominal damping
+    (time constant 210 s); randomised damping, fill and spin rate make the time constant
+    ~45-850 s between episodes. The agent fires four 10 N axial thrusters, two couples of
+    +-22 N m about b2, to keep the nutation small on as little hydrazine as it can.
+
+    With `slosh: false` the same vehicle has its slosh masses locked at rest: its nutation
+    stays constant (to < 1e-3 deg over the episode), so any growth is the liquid's doing.
+
+    ## Dynamics
+
+    The physics core (`slosh_gym.dynamics`): a rigid hub, a spherical main tank whose liquid is
+    thrown against the wall by the spin (70 % of it rigid propellant, 30 % three spherical
+    pendulums hinged at the tank centre with radial rods, damped), a hydrazine tank feeding the
+    thrusters, in zero gravity (coast). RK4 with `integrator_dt` 0.0025 s (Omega dt = 0.024 rad
+    at 90 rpm) and the inputs held over each `control_period` of 0.02 s (8 RK4 steps; 33-67
+    control steps per spin revolution). Over an uncontrolled 600 s episode the energy lost
+    equals the pendulums' damping work to ~6e-10 relative and the angular momentum drifts by
+    ~2e-7 relative (at 0.005 s: 7e-8 and 3e-6, measured on one episode whose nutation grew
+    past 30 deg).
+
+    ## Action Space
+
+    `Box(-1, 1, (4,), float32)`: the throttles of `anc_p1`, `anc_p2`, `anc_m1`, `anc_m2`
+    (`thruster_action: positive`, throttle = max(a, 0)). `anc_p1` + `anc_p2` at full throttle
+    is a +22 N m couple about b2 with no net force, `anc_m1` + `anc_m2` a -22 N m couple; any
+    other combination adds a force along b3 (the stage accelerates, which the coast allows).
+    The agent's thrusters are `task.thrusters` (`"anc_*"`); the other action modes of
+    `PointingEnv` work too (`action_mode: torque` gives ideal body torques).
+
+    ## Observation Space
+
+    `Box(float32)` (`env.unwrapped.model.observation.read(obs, name)` reads an entry in
+    physical units); 10 components by default:
+
+    | index | observation | range |
+    |-------|-------------|-------|
+    | 0-1 | omega_1, omega_2 / `transverse_rate_scale_deg_s` (30 deg/s), clipped | [-1, 1] |
+    | 2 | omega_3 / `spin_rate_scale_rpm` (120 rpm), clipped | [-1, 1] |
+    | 3 | estimated nutation / `max_nutation_deg` (a) | [0, 1] |
+    | 4-5 | fuel fraction per tank (main, hydrazine) | [0, 1] |
+    | 6-9 | previous action (zeros after a reset) | [-1, 1] |
+    | next 18 | only with `observe_slosh`: per pendulum, rod direction, rod rate (privileged) | [-1, 1] |
+
+    (a) atan(I_t |omega_t| / (I_3 omega_3)) with the nominal vehicle's inertia about the CoM
+    (exact for a rigid axisymmetric body): what a flight computer computes from its rate gyros.
+    The spin rate is observed apart from the transverse rates, so neither is clipped by the
+    other's scale, and no observation or termination bound applies to the spin.
+
+    ## Rewards
+
+    With theta the nutation angle (between b3 and H about the system CoM, in `info`) and
+    theta_max = `max_nutation_deg`:
+
+    *r = w_att (1 - theta / theta_max) + w_prec ln(theta_max / max(theta, floor)) / ln(theta_max / floor)
+    - w_prop m - w_rate (|omega_t| / max_rate)^2 - w_effort e + bonus [theta < tolerance] - penalty [nutation limit]*
+
+    Defaults: w_prec 1 (floor 0.01 deg: 0.71 per step at 0.1 deg, 0.42 at 1 deg, 0 at
+    theta_max), w_prop 100 per kg of hydrazine commanded (a couple costs 0.019 per step),
+    penalty 100, the other weights 0. The terms are in `info` as for `PointingEnv`.
+
+    ## Starting State
+
+    At every reset (`task.spin`, drawn after the randomisation): spin rate omega_3 uniform in
+    [45, 90] rpm, nutation angle theta uniform in [1, 3] deg, its phase (the direction of H's
+    transverse part from b1) uniform in [0, 360) deg; the body rates are solved from
+    I_C omega = H for the drawn vehicle, so theta is exact. The slosh masses start at rest in
+    B (rods radial). Domain randomisation: main-tank fill 0.35-0.9 (the ring masses stay 30 %
+    of the liquid), pendulum damping x0.25-5 (zeta 0.005-0.1 at 60 rpm), hub inertia x0.98-1.02
+    per axis, thrust x0.95-1.05.
+
+    ## Episode End
+
+    - Termination (with the penalty): the nutation exceeds `max_nutation_deg` (30 deg,
+      `info["termination"] == "nutation_limit"`); the transverse rate |omega_t| exceeds
+      `max_rate_deg_s` (120 deg/s, `"rate_limit"`; the spin never counts); the hydrazine tank
+      is empty (`"propellant_exhausted"`).
+    - Truncation: 30000 steps (600 s of coast).
+
+    ## Arguments
+
+    ```python
+    env = gym.make("SloshGym/SpinNutation-v0", spacecraft=None, task=None, **overrides)
+    ```
+
+    As for `PointingEnv`; the default task is `spin_nutation` (slosh_gym/configs/tasks/
+    spin_nutation.yaml documents every field), e.g. `spin={"spin_rate_rpm": [60, 60]}`,
+    `randomization={"slosh_damping_scale": [1, 1]}` or `slosh=False` (the rigid reference).
+
+    ## Info
+
+    Every step and reset: `nutation_deg` (theta), `rate_deg_s` (|omega_t|, the transverse
+    rate), `propellant_used_kg`, `slosh_angles_deg`; steps add the reward terms and
+    `termination`.
+
+    ## Version History
+
+    * v0: Initial version (coast only).
+    """
+
+    task_spec = SPEC
+
+
+class SpinNutationVectorEnv(SloshVectorEnv):
+    """N ``SpinNutationEnv`` spacecraft in one batch (``gym.make_vec("SloshGym/SpinNutation-v0")``)."""
+
+    task_spec = SPEC
