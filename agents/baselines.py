@@ -54,7 +54,9 @@ DEFAULT_GAINS = {"K": 120.0, "P": 350.0, "max_torque": None, "gyroscopic": True,
                  "feedforward": False, "shaper": "none", "shaper_frequency_scale": 1.0,
                  "rate_feedforward": True,  # track the guidance's commanded rate where the task observes it
                  # Pointing (agents.slew): rate-limited eigenaxis slew, bang-coast-bang
-                 "slew_rate_deg_s": None, "slew_accel_fraction": 0.5}
+                 "slew_rate_deg_s": None, "slew_accel_fraction": 0.5,
+                 # SpinNutation (agents.nutation): phase window about b2, deadband on the nutation estimate
+                 "anc_window_deg": 30.0, "anc_on_deg": 0.3, "anc_off_deg": 0.1}
 
 
 def load_gains(gains: str | Path | dict[str, Any] | None = None) -> dict[str, Any]:
@@ -200,6 +202,7 @@ BASELINES = {
     "mrp_pd_ff_zv": ("agents.thrust_baseline", "ShapedThrustBaseline", {"feedforward": True, "shaper": "zv"}),
     "mrp_pd_ff_zvd": ("agents.thrust_baseline", "ShapedThrustBaseline", {"feedforward": True, "shaper": "zvd"}),
     "eigenaxis_slew": ("agents.slew", "EigenaxisSlew", {}),
+    "anc": ("agents.nutation", "NutationControl", {}),
 }
 
 

@@ -61,6 +61,14 @@ def make_batch(env_id: str, num_envs: int, env_kwargs: dict[str, Any] | None = N
     return env
 
 
+def body_rate_deg_s(layout: Any, obs: np.ndarray) -> np.ndarray:
+    """The observed omega_BN_B [deg/s] of each row: the ``rate`` entry, or a spinning task's
+    ``transverse_rate`` and ``spin_rate``."""
+    if "rate" in layout.names:
+        return np.degrees(layout.read(obs, "rate"))
+    return np.degrees(np.concatenate([layout.read(obs, "transverse_rate"), layout.read(obs, "spin_rate")], axis=-1))
+
+
 def run_episodes(policy: Any, env_id: str, seeds: list[int], env_kwargs: dict[str, Any] | None = None,
                  record: bool = False, batch_size: int = 100, success: dict[str, float] | None = None,
                  settle_tol_deg: float | None = None) -> tuple[list[dict[str, Any]], list[Trajectory]]:
@@ -105,7 +113,7 @@ def _run_batch(policy: Any, env_id: str, seeds: list[int], env_kwargs: dict[str,
     slosh = [info["slosh_angles_deg"].copy()]
     prop = [info["propellant_used_kg"].copy()]
     man = [info["manoeuvre"].copy() if steering else np.zeros(n)]
-    omega = [np.degrees(layout.read(obs, "rate"))]
+    omega = [body_rate_deg_s(layout, obs)]
     fuel = [layout.read(obs, "fuel")]
     acts, rews = [], []
     length = np.zeros(n, dtype=np.int64)
@@ -147,7 +155,7 @@ def _run_batch(policy: Any, env_id: str, seeds: list[int], env_kwargs: dict[str,
         slosh.append(keep(step_vals["slosh_angles_deg"], slosh[-1]))
         prop.append(keep(step_vals["propellant_used_kg"], prop[-1]))
         man.append(keep(step_vals["manoeuvre"], man[-1]) if steering else man[-1])
-        omega.append(keep(np.degrees(layout.read(o, "rate")), omega[-1]))
+        omega.append(keep(body_rate_deg_s(layout, o), omega[-1]))
         fuel.append(keep(layout.read(o, "fuel"), fuel[-1]))
         acts.append(np.where(mask[:, None], action, np.nan))
         rews.append(np.where(mask, r, np.nan))

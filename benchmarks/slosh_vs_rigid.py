@@ -14,6 +14,7 @@ ratio of means slosh/rigid with a paired bootstrap 95 % CI (agents/stats.py), se
 
     python benchmarks/slosh_vs_rigid.py --episodes 100
     python benchmarks/slosh_vs_rigid.py --episodes 100 --env SloshGym/PitchProgram-v0   # one task
+    python benchmarks/slosh_vs_rigid.py --episodes 40 --env SloshGym/SpinNutation-v0    # ~25 min: 600 s episodes
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ BEST = {
     "SloshGym/PitchProgram-v0": ("baseline:mrp_pd_ff@pitch_slosh", "baseline:mrp_pd_ff@pitch_rigid"),
     "SloshGym/Burn-v0": ("baseline:mrp_pd_ff@burn_slosh", "baseline:mrp_pd_ff@burn_rigid"),
     "SloshGym/Pointing-v0": ("baseline:eigenaxis_slew", "baseline:eigenaxis_slew@pointing_rigid"),
+    "SloshGym/SpinNutation-v0": ("baseline:anc", "baseline:anc@anc_rigid"),
 }
 
 

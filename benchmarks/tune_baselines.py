@@ -14,8 +14,11 @@ inertia I about the CoM (small-angle MRP sigma ~ angle / 4): K = 4 I w_c^2, P = 
     python benchmarks/tune_baselines.py pitch --seeds 20 [--rigid]  # PitchProgram-v0, kick_stage
     python benchmarks/tune_baselines.py burn [--rigid]      # Burn-v0, geo_sat_2000kg
     python benchmarks/tune_baselines.py pointing [--rigid]  # Pointing-v0, geo_sat_2000kg
+    python benchmarks/tune_baselines.py spin --seeds 8 [--rigid]  # SpinNutation-v0, spin_stage (ANC)
 
-Settling times are to ``--tol-deg`` (default 0.1 deg).
+Settling times are to ``--tol-deg`` (default 0.1 deg). The spin task's grid is the ANC's phase window
+and deadband (agents.nutation); a candidate fails an episode that terminates or whose nutation
+exceeds 0.5 deg after the first 60 s (the capture), and the rest are sorted by propellant.
 """
 
 from __future__ import annotations
@@ -68,6 +71,11 @@ TASKS: dict[str, dict[str, Any]] = {
         "bandwidth": (0.12, 0.16, 0.22, 0.3, 0.4), "damping": (0.8, 1.0),
         "fixed": {"gyroscopic": True},
     },
+    "spin": {
+        "env_id": "SloshGym/SpinNutation-v0", "kwargs": {},
+        "anc": {"anc_window_deg": (20.0, 30.0, 45.0), "anc_on_deg": (0.25, 0.35, 0.45), "anc_off_deg": (0.1, 0.2)},
+        "capture_s": 60.0, "peak_deg": 0.5,
+    },
 }
 SHAPED = ("mrp_pd_ff_zv", "mrp_pd_ff_zvd")  # shaping needs a slosh mode: not candidates on a rigid vehicle
 
@@ -86,6 +94,32 @@ def candidates(task: dict[str, Any], inertia: float, rigid: bool):
             yield name, {"bandwidth": wc, "damping": z, **gains}
 
 
+def tune_anc(task: dict[str, Any], kwargs: dict[str, Any], seeds: list[int]) -> None:
+    """The ANC grid (``task["anc"]``, off below on) on the seeds: failed episodes, then propellant."""
+    env_id, grid = task["env_id"], task["anc"]
+    rows = []
+    start = time.perf_counter()
+    for values in itertools.product(*grid.values()):
+        gains = dict(zip(grid, values, strict=True))
+        if gains["anc_off_deg"] >= gains["anc_on_deg"]:
+            continue
+        episodes, trajectories = run_episodes(make_baseline("anc", gains), env_id, seeds, kwargs, record=True)
+        after = [t.attitude_error_deg[t.time >= task["capture_s"]] for t in trajectories]
+        peaks = [float(a.max()) for a in after]
+        failed = sum(bool(m["termination"]) or p >= task["peak_deg"] for m, p in zip(episodes, peaks, strict=True))
+        rows.append((failed, float(np.mean([m["propellant_used_kg"] for m in episodes])), gains,
+                     float(np.mean([m["rms_error_deg"] for m in episodes])), max(peaks)))
+    rows.sort(key=lambda r: (r[0], r[1]))
+    print("| " + " | ".join([*grid, "failed", "propellant_used_kg", "rms_error_deg",
+                             f"peak after {task['capture_s']:g} s [deg]"]) + " |\n|" + "---|" * (len(grid) + 4))
+    for failed, prop, gains, rms, peak in rows:
+        cells = [*gains.values(), failed, f"{prop:.4g}", f"{rms:.4g}", f"{peak:.3f}"]
+        print("| " + " | ".join(str(c) for c in cells) + " |")
+    print(f"\nbest: baseline:anc ({len(rows)} candidates, {time.perf_counter() - start:.0f} s)")
+    for k, v in rows[0][2].items():
+        print(f"{k}: {v}")
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("task", choices=sorted(TASKS))
@@ -95,6 +129,11 @@ def main() -> None:
     args = p.parse_args()
     task = TASKS[args.task]
     env_id, kwargs = task["env_id"], {**task["kwargs"], **({"slosh": False} if args.rigid else {})}
+    if "anc" in task:
+        print(f"{env_id} {'rigid' if args.rigid else 'slosh'}: ANC, seeds 0..{args.seeds - 1}; sorted by failed "
+              f"episodes, then propellant (mean over the seeds)")
+        tune_anc(task, kwargs, list(range(args.seeds)))
+        return
     env = make_batch(env_id, 1, kwargs)
     inertia = float(np.linalg.eigvalsh(Spacecraft(env.model.spacecraft_config).mass_properties()["I_sc_C"]).max())
     horizons = Horizons.of(env.task)

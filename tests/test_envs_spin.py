@@ -52,7 +52,7 @@ def test_reset_draws_spin_nutation_and_phase_within_their_ranges() -> None:
         obs, info = env.reset(seed=seed)
         omega = env.spacecraft.omega_BN_B
         spins.append(omega[2] / RPM)
-        nutations.append(info["nutation_deg"])
+        nutations.append(info["attitude_error_deg"])
         h_b = env.spacecraft.mass_properties()["I_sc_C"] @ omega  # slosh masses at rest in B
         phases.append(math.degrees(math.atan2(h_b[1], h_b[0])) % 360.0)
         assert obs_model.read(obs, "spin_rate")[0] == pytest.approx(omega[2], rel=1e-6)
@@ -66,7 +66,7 @@ def test_reset_draws_spin_nutation_and_phase_within_their_ranges() -> None:
 def test_the_drawn_nutation_and_phase_are_exact_and_the_estimate_close() -> None:
     env = SpinNutationEnv(spin=fixed_spin(60.0, 2.0, phase_deg=90.0))
     obs, info = env.reset(seed=1)
-    assert info["nutation_deg"] == pytest.approx(2.0, abs=1e-12)
+    assert info["attitude_error_deg"] == pytest.approx(2.0, abs=1e-12)
     h_b = env.spacecraft.mass_properties()["I_sc_C"] @ env.spacecraft.omega_BN_B
     assert abs(h_b[0]) < 1e-12 * np.linalg.norm(h_b) and h_b[1] > 0.0
     # the estimate uses the nominal inertia: the drawn fill and hub inertia move it by a few %
@@ -84,7 +84,7 @@ def test_nutation_beyond_the_limit_terminates_and_the_spin_never_does() -> None:
         _, _, terminated, _, info = env.step(np.zeros(4))
         steps += 1
     assert info["termination"] == "nutation_limit"
-    assert 3.0 < info["nutation_deg"] < 3.003  # one step at tau ~45 s grows it by ~0.0014 deg
+    assert 3.0 < info["attitude_error_deg"] < 3.003  # one step at tau ~45 s grows it by ~0.0014 deg
     assert info["reward_termination"] == -100.0
     assert 20 < steps < 500  # tau ~45 s: 2.9 -> 3.0 deg in ~1.5 s
     assert env.spacecraft.omega_BN_B[2] / RPM == pytest.approx(90.0, rel=0.01)
@@ -95,14 +95,14 @@ def test_uncontrolled_nutation_grows_with_slosh_and_not_on_the_rigid_reference()
     for slosh in (True, False):
         env = gym.make(SPIN, slosh=slosh)
         _, info = env.reset(seed=11)
-        seen = [info["nutation_deg"]]
+        seen = [info["attitude_error_deg"]]
         terminated = truncated = False
         while not (terminated or truncated):
             _, _, terminated, truncated, info = env.step(np.zeros(4))
-            seen.append(info["nutation_deg"])
+            seen.append(info["attitude_error_deg"])
         nutation[slosh] = np.array(seen)
     sloshing, rigid = nutation[True], nutation[False]
-    assert sloshing[-1] > 2.0 * sloshing[0]  # time constant <= 850 s: at least e^(600/850) = 2.0x in 600 s
+    assert sloshing[-1] > 2.0 * sloshing[0]  # time constant <= 750 s: at least e^(600/750) = 2.2x in 600 s
     assert np.all(np.diff(sloshing[::500]) > 0.0)
     assert len(rigid) == 30_001  # truncated at 600 s
     assert np.abs(rigid - rigid[0]).max() < 1e-3

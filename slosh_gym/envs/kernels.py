@@ -160,15 +160,14 @@ REWARD_TERMS = ("reward_attitude", "reward_rate", "reward_effort", "reward_prope
 OUTPUT = np.dtype([
     ("reward", np.float64),
     *((name, np.float64) for name in REWARD_TERMS),
-    ("attitude_error_deg", np.float64),  # attitude (THRUST_AXIS: thrust-axis) error [deg]
-    ("rate_deg_s", np.float64),  # |omega_BR| [deg/s]
+    ("attitude_error_deg", np.float64),  # attitude (THRUST_AXIS: thrust-axis; SPIN_AXIS: nutation) error [deg]
+    ("rate_deg_s", np.float64),  # |omega_BR| (SPIN_AXIS: |omega_1, omega_2|) [deg/s]
     ("propellant_used_kg", np.float64),  # since reset, all thrusters
     ("delta_v_achieved", np.float64),  # |delta-V| of the CoM since reset [m/s] (tasks with a burn)
     ("delta_v_direction_error_deg", np.float64),  # angle of delta-V from the commanded direction [deg]
     ("manoeuvre", np.float64),  # manoeuvres of the commanded direction started so far
     ("desaturating", np.float64),  # 1 while the momentum desaturation fires (this step's inputs)
     ("desaturation_propellant_kg", np.float64),  # commanded to its thrusters since reset
-    ("nutation_deg", np.float64),  # angle of b3 from the angular momentum about the CoM [deg] (SPIN_AXIS tasks)
     ("termination", np.int64),  # termination code
 ])
 
@@ -533,8 +532,6 @@ def evaluate(p, ip, x, u, ep, a, tc, agent_thr, rest, obs, out, slosh):
     out.desaturating = ep.desaturating
     out.desaturation_propellant_kg = ep.desat_propellant
     out.termination = code
-    if t.target == SPIN_AXIS:
-        out.nutation_deg = RAD2DEG * angle
     if t.engine >= 0:
         dv = v.sub(com_velocity(p, ip, x, u), v.load3(ep.v_C0, 0))
         out.delta_v_achieved = math.sqrt(v.dot(dv, dv))

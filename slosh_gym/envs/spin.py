@@ -11,8 +11,6 @@ from slosh_gym.envs.core import RPM, SloshEnv, TaskModel, TaskSpec
 from slosh_gym.envs.observation import Entry, fuel_entry, previous_action_entry, slosh_entries
 from slosh_gym.envs.vector import SloshVectorEnv
 
-DIAGNOSTICS = ("nutation_deg", "rate_deg_s", "propellant_used_kg")
-
 
 def observation(m: TaskModel) -> Sequence[Entry]:
     """SpinNutation-v0's observation table: what a flight computer has (rate gyros, the nutation
@@ -31,7 +29,7 @@ def observation(m: TaskModel) -> Sequence[Entry]:
 
 
 SPEC = TaskSpec(env_id="SloshGym/SpinNutation-v0", default_task="spin_nutation", target=kernels.SPIN_AXIS,
-                burn=False, spin=True, observation=observation, diagnostics=DIAGNOSTICS)
+                burn=False, spin=True, observation=observation)
 
 
 class SpinNutationEnv(SloshEnv):
@@ -46,7 +44,7 @@ class SpinNutationEnv(SloshEnv):
     only by tilting further from H, so the nutation grows exponentially (the energy-sink
     instability). Uncontrolled, 2 deg become ~9 deg in 300 s at the preset's nominal damping
     (time constant 210 s); randomised damping, fill and spin rate make the time constant
-    ~45-850 s between episodes. The agent fires four 10 N axial thrusters, two couples of
+    ~40-750 s between episodes. The agent fires four 10 N axial thrusters, two couples of
     +-22 N m about b2, to keep the nutation small on as little hydrazine as it can.
 
     With `slosh: false` the same vehicle has its slosh masses locked at rest: its nutation
@@ -94,7 +92,7 @@ class SpinNutationEnv(SloshEnv):
 
     ## Rewards
 
-    With theta the nutation angle (between b3 and H about the system CoM, in `info`) and
+    With theta the nutation angle (between b3 and H about the system CoM; `info["attitude_error_deg"]`) and
     theta_max = `max_nutation_deg`:
 
     *r = w_att (1 - theta / theta_max) + w_prec ln(theta_max / max(theta, floor)) / ln(theta_max / floor)
@@ -110,9 +108,13 @@ class SpinNutationEnv(SloshEnv):
     [45, 90] rpm, nutation angle theta uniform in [1, 3] deg, its phase (the direction of H's
     transverse part from b1) uniform in [0, 360) deg; the body rates are solved from
     I_C omega = H for the drawn vehicle, so theta is exact. The slosh masses start at rest in
-    B (rods radial). Domain randomisation: main-tank fill 0.35-0.9 (the ring masses stay 30 %
-    of the liquid), pendulum damping x0.25-5 (zeta 0.005-0.1 at 60 rpm), hub inertia x0.98-1.02
-    per axis, thrust x0.95-1.05.
+    B (rods radial). Domain randomisation: tank fills 0.35-0.9 (the ring masses stay 30 % of
+    the main tank's liquid, at the preset's rod length), pendulum damping x0.5-5 (zeta
+    0.01-0.1 at 60 rpm), thrust x0.95-1.05; the hub stays axisymmetric (no inertia or CoM
+    randomisation), so the rigid reference's nutation is a constant of its motion. Measured
+    time constants at the corners of these ranges (uncontrolled, theta0 2 deg): 743 s at
+    damping x0.5 and fill 0.35 (742 s at 90 rpm), 309 s at x0.5 and 0.9, 94 s at x5 and 0.35,
+    40 s at x5 and 0.9.
 
     ## Episode End
 
@@ -134,9 +136,9 @@ class SpinNutationEnv(SloshEnv):
 
     ## Info
 
-    Every step and reset: `nutation_deg` (theta), `rate_deg_s` (|omega_t|, the transverse
-    rate), `propellant_used_kg`, `slosh_angles_deg`; steps add the reward terms and
-    `termination`.
+    Every step and reset: `attitude_error_deg` (the nutation theta: the error of what this task
+    steers, b3 onto H), `rate_deg_s` (|omega_t|, the transverse rate), `propellant_used_kg`,
+    `slosh_angles_deg`; steps add the reward terms and `termination`.
 
     ## Version History
 

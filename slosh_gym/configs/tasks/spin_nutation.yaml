@@ -1,6 +1,6 @@
 # SloshGym/SpinNutation-v0's default task: the spin_stage preset coasts spinning about its axis of
 # least inertia; its ring-slosh pendulums dissipate energy, so the nutation grows (time constant
-# ~40-800 s over the randomised damping, fill and spin rate) unless the four 10 N axial thrusters
+# ~40-750 s over the randomised damping, fill and spin rate) unless the four 10 N axial thrusters
 # damp it (active nutation control). Coast only, no gravity; 600 s episodes (30000 steps).
 name: spin_nutation
 base: pointing
@@ -33,7 +33,7 @@ randomization:
   fill_fraction: [0.35, 0.9]        # per tank: the ring masses are 30 % of the main tank's liquid
   slosh_mass_scale: null
   slosh_length_scale: null
-  slosh_damping_scale: [0.25, 5.0]  # zeta 0.005-0.1 at 60 rpm: time constants ~45-850 s
+  slosh_damping_scale: [0.5, 5.0]   # zeta 0.01-0.1 at 60 rpm: time constants ~40-750 s
   inertia_scale: null               # an axisymmetric hub: the rigid reference keeps a constant nutation
   com_offset_m: null                # an offset CoM tilts the principal axes off b3 (a coning, not nutation)
   torque_scale: null                # no torque actuators in thrusters mode

@@ -6,7 +6,7 @@
 # The v1 envs (same dynamics, positive thruster action, other reward terms) share their v0's
 # settings; ThrustSteering-v0 and PitchProgram-v0 (the kick stage; no tuned run config of their own yet)
 # start from Burn-v0's. SpinNutation-v0 (30000 steps of 20 ms per episode, nutation time constants of
-# 45-850 s) is an untuned starting point: Burn-v0's settings with a 20 s discount horizon (gamma 0.999)
+# 40-750 s) is an untuned starting point: Burn-v0's settings with a 20 s discount horizon (gamma 0.999)
 # and longer rollouts.
 SloshGym/Pointing-v0: &pointing
   n_envs: 16
