@@ -32,7 +32,8 @@ class ThrustSteeringEnv(SloshEnv):
     CoM, so its swing pushes the thrust axis around; every slew excites it.
 
     Measured with the strongest classical baselines (`python benchmarks/slosh_vs_rigid.py`,
-    100 held-out seeds, paired 95 % CI, settling to 0.1 deg; full-authority RCS allocation):
+    100 held-out seeds, paired 95 % CI, settling to 0.1 deg; full-authority RCS allocation; with
+    the earlier rigid equivalent, slosh mass moved into the tank's propellant; to be rerun):
     the best baseline for the sloshing vehicle (`mrp_pd_ff`, MRP-PD + engine feed-forward;
     input shaping settles later) on both vehicles leaves x3.94 [3.56, 4.34] the residual error
     per manoeuvre with slosh, settling x0.94 [0.93, 0.95]; against the best for the rigid
