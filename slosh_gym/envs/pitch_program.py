@@ -51,8 +51,7 @@ class PitchProgramEnv(SloshEnv):
     Measured with the strongest classical baselines (`python benchmarks/slosh_vs_rigid.py --env
     SloshGym/PitchProgram-v0`, 100 held-out seeds, paired 95 % CI, with the earlier rigid
     equivalent, slosh mass moved into the tank's propellant; to be rerun): the best baseline
-    for the
-    sloshing vehicle (`mrp_pd_ff@pitch_slosh`: MRP-PD + engine, rate and angular-acceleration
+    for the sloshing vehicle (`mrp_pd_ff@pitch_slosh`: MRP-PD + engine, rate and angular-acceleration
     feed-forward, w_c = 0.85 rad/s; input shaping lags the ramps) against the best for its rigid
     equivalent (`mrp_pd_ff@pitch_rigid`, w_c = 1.0 rad/s), both from a gain search that keeps only
     loops ending every burn settled, at the RCS's full 140 N m: programme RMS error x1.18
