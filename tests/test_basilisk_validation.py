@@ -65,6 +65,17 @@ def test_memo_case_with_frame_resets_agrees_to_1e9(name: str) -> None:
     assert cmp.meta["basilisk"]["mrp_switches"] >= 1, "and the MRP shadow-set switch"
 
 
+def test_the_spinning_stage_with_its_ring_pendulums_agrees_to_the_pendulum_target() -> None:
+    """spin_stage coasting at 60 rpm with three damped radial pendulums (SpinNutation-v0's
+    vehicle): <= 1e-9 in every quantity, equations of motion equal at t = 0 and T/2."""
+    s = S.scenario("spin_stage_coast")
+    assert s.target == S.PENDULUM_TARGET
+    assert_agreement(run("spin_stage_coast"))
+    for smp in derivative_check(s.config, s.dt, None, [0.0, s.duration / 2]):
+        mismatch = derivative_mismatch(smp.basilisk, smp.ours)
+        assert max(mismatch.values()) <= ROUND_OFF, mismatch
+
+
 @pytest.mark.parametrize("name", ["wheels_spin_up", "spring_masses_tank_burn"])
 def test_reaction_wheel_and_spring_mass_scenarios_agree_to_their_targets(name: str) -> None:
     """Wheels against their speed limits with friction (<= 1e-9); spring masses depleting with a

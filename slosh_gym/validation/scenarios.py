@@ -227,6 +227,19 @@ def spring_tank_case() -> dict[str, Any]:
     return cfg
 
 
+def spin_stage_case() -> dict[str, Any]:
+    """The spin_stage preset coasting at 60 rpm with a 2 deg nutation (transverse rate along b1), its
+    three ring pendulums free and damped: the energy-sink instability of SloshGym/SpinNutation-v0."""
+    from slosh_gym.spacecraft import Spacecraft
+
+    config = load_spacecraft_config("spin_stage")
+    i_c = Spacecraft(config).mass_properties()["I_sc_C"]
+    cfg, spin = to_dict(config), 2.0 * math.pi
+    cfg["initial_state"]["omega_BN_B"] = [spin * i_c[2, 2] / i_c[0, 0] * math.tan(math.radians(2.0)), 0.0, spin]
+    cfg["description"] = "spin_stage at 60 rpm, 2 deg nutation, three damped ring pendulums, coast"
+    return cfg
+
+
 def scenarios() -> list[Scenario]:
     """All built-in scenarios, in table order."""
     out = [
@@ -258,6 +271,8 @@ def scenarios() -> list[Scenario]:
                         throttle=(1.0,), exemptions=FULLY_COUPLED_BURNOUT))
     out.append(Scenario("wheels_spin_up", wheels_case()["description"], wheels_case(), 10.0, 1e-2,
                         wheel_torque=WHEEL_TORQUE, target=PENDULUM_TARGET))
+    out.append(Scenario("spin_stage_coast", spin_stage_case()["description"], spin_stage_case(), 10.0, 2.5e-3,
+                        target=PENDULUM_TARGET, record_every=4))
     out.append(Scenario("spring_masses_tank_burn", spring_tank_case()["description"], spring_tank_case(), 10.0, 1e-2,
                         throttle=(1.0,)))
     return out
