@@ -44,6 +44,7 @@ HEADLINE_METRICS = {
                                  "propellant_used_kg"),
     # the error is the nutation angle; what ANC is judged on is the propellant it takes to keep it small
     "SloshGym/SpinNutation-v0": ("propellant_used_kg", "rms_error_deg", "final_error_deg"),
+    "SloshGym/SpinNutationBurn-v0": ("propellant_used_kg", "rms_error_deg", "final_error_deg"),
 }
 DEFAULT_METRICS = ("settling_time_s", "rms_error_deg", "final_error_deg", "propellant_used_kg")
 

@@ -25,6 +25,7 @@ ENVIRONMENTS = {
     "SloshGym/ThrustSteering-v0": ("steering:ThrustSteeringEnv", "steering:ThrustSteeringVectorEnv", 1000),
     "SloshGym/PitchProgram-v0": ("pitch_program:PitchProgramEnv", "pitch_program:PitchProgramVectorEnv", 1000),
     "SloshGym/SpinNutation-v0": ("spin:SpinNutationEnv", "spin:SpinNutationVectorEnv", 30000),
+    "SloshGym/SpinNutationBurn-v0": ("spin:SpinNutationBurnEnv", "spin:SpinNutationBurnVectorEnv", 5000),
 }
 
 

@@ -135,3 +135,34 @@ def test_energy_lost_equals_the_damping_work_over_an_uncontrolled_episode() -> N
     lost = e0 - energy()
     assert lost > 0.1 * e0  # the nutation grows: the liquid has taken a good part of the spin's energy
     assert abs(work / lost - 1.0) < 1e-8  # measured 6.1e-10
+
+
+def test_the_vector_env_steps_the_single_envs_episodes() -> None:
+    seeds = [5, 6, 7]
+    vector = gym.make_vec(SPIN, num_envs=3)
+    singles = [gym.make(SPIN) for _ in seeds]
+    obs, _ = vector.reset(seed=seeds)
+    np.testing.assert_array_equal(obs, [env.reset(seed=s)[0] for env, s in zip(singles, seeds, strict=True)])
+    action = np.array([1.0, 1.0, 0.0, 0.0], dtype=np.float32)  # the +22 N m couple about b2
+    for _ in range(100):
+        obs, reward, *_ = vector.step(np.tile(action, (3, 1)))
+        steps = [env.step(action) for env in singles]
+    np.testing.assert_array_equal(obs, [s[0] for s in steps])
+    np.testing.assert_array_equal(reward, [s[1] for s in steps])
+
+
+def test_the_spinning_burn_drains_the_main_tank_and_ends_with_the_burn() -> None:
+    final = {}
+    for slosh in (True, False):
+        env = gym.make("SloshGym/SpinNutationBurn-v0", slosh=slosh, spin=fixed_spin(60.0, 2.0), **NOMINAL)
+        _, info = env.reset(seed=1)
+        steps, terminated = 0, False
+        while not terminated:
+            _, _, terminated, _, info = env.step(np.zeros(4))
+            steps += 1
+        assert (steps, info["termination"], info["reward_termination"]) == (5000, "burn_complete", 0.0)
+        assert info["propellant_used_kg"] == pytest.approx(100.0 * 1000.0 / (290.0 * 9.80665), rel=1e-9)
+        final[slosh] = info["attitude_error_deg"]
+    # measured 3.185 and 1.946 deg: the liquid's growth against the misalignment torque's wobble
+    assert 3.1 < final[True] < 3.3
+    assert 1.9 < final[False] < 2.0

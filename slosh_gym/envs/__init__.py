@@ -10,7 +10,7 @@ config in ``slosh_gym/configs/tasks/``, one line in ``slosh_gym.ENVIRONMENTS`` a
 from slosh_gym.envs.burn import BurnEnv
 from slosh_gym.envs.pitch_program import PitchProgramEnv
 from slosh_gym.envs.pointing import PointingEnv
-from slosh_gym.envs.spin import SpinNutationEnv
+from slosh_gym.envs.spin import SpinNutationBurnEnv, SpinNutationEnv
 from slosh_gym.envs.steering import ThrustSteeringEnv
 
-__all__ = ["BurnEnv", "PitchProgramEnv", "PointingEnv", "SpinNutationEnv", "ThrustSteeringEnv"]
+__all__ = ["BurnEnv", "PitchProgramEnv", "PointingEnv", "SpinNutationBurnEnv", "SpinNutationEnv", "ThrustSteeringEnv"]

@@ -225,22 +225,22 @@ class TaskModel:
         x[self._i_pend_angles[:n]] = rng.uniform(-init.slosh_angle_deg, init.slosh_angle_deg, shape)[:n] * DEG
         x[self._i_pend_rates[:n]] = rng.uniform(-init.slosh_rate_deg_s, init.slosh_rate_deg_s, shape)[:n] * DEG
         ep["q_RN"] = q_rn
+        if task.spin is not None:  # before the CoM velocity below, which depends on the body rates
+            self._spin_up(rng, p, x)
         if self.engine >= 0:
             ep["d_N"] = K.quat_rotate(q_rn, tuple(self.axis))
             ep["v_C0"] = K.com_velocity(p, self.ip, x, u)
             u[L.U_THROTTLE + self.engine] = task.burn.throttle
         if task.steering is not None:
             ep["turn_axis_N"] = K.quat_rotate(q_rn, tuple(self._turn_axis_B(rng)))
-        if task.spin is not None:
-            self._spin_up(rng, p, x)
         ep["prop0"] = K.propellant_total(p, self.ip, x)
         stiff = self.stiff_springs(p, x)
         if stiff:
             raise ValueError(f"{stiff} (this episode's draw: task.randomization, e.g. its fill_fraction)")
 
     def _spin_up(self, rng: np.random.Generator, p: np.ndarray, x: np.ndarray) -> None:
-        """Body rates of the drawn spin rate omega_3, nutation angle theta and phase phi (drawn last,
-        in this order): the angular momentum about the CoM, I_C omega, lies at theta from b3 with its
+        """Body rates of the drawn spin rate omega_3, nutation angle theta and phase phi (drawn after
+        the attitude, in this order): the angular momentum about the CoM, I_C omega, lies at theta from b3 with its
         transverse part at phi from b1 (exact for the drawn vehicle: its slosh masses are at rest in B)."""
         spin = self.task.spin
         rate = rng.uniform(*spin.spin_rate_rpm) * RPM

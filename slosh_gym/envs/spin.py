@@ -1,5 +1,6 @@
 """SloshGym/SpinNutation-v0: keep a spinning stage's nutation down while its propellant drains
-the spin's energy (active nutation control)."""
+the spin's energy (active nutation control); SloshGym/SpinNutationBurn-v0: the same through a
+spinning burn of its main engine."""
 
 from __future__ import annotations
 
@@ -142,7 +143,7 @@ class SpinNutationEnv(SloshEnv):
 
     ## Version History
 
-    * v0: Initial version (coast only).
+    * v0: Initial version (coast; the spinning burn is `SpinNutationBurnEnv`).
     """
 
     task_spec = SPEC
@@ -152,3 +153,52 @@ class SpinNutationVectorEnv(SloshVectorEnv):
     """N ``SpinNutationEnv`` spacecraft in one batch (``gym.make_vec("SloshGym/SpinNutation-v0")``)."""
 
     task_spec = SPEC
+
+
+SPEC_BURN = TaskSpec(env_id="SloshGym/SpinNutationBurn-v0", default_task="spin_nutation_burn",
+                     target=kernels.SPIN_AXIS, burn=True, spin=True, observation=observation)
+
+
+class SpinNutationBurnEnv(SpinNutationEnv):
+    """
+    ## Description
+
+    `SpinNutationEnv` through a spinning burn: the `spin_stage`'s 1000 N main engine
+    (`task.burn.engine`, Isp 290 s, fed from the main tank) fires for the whole episode
+    (`task.burn.duration`, 100 s: 35.16 kg of the main tank's propellant, 0.66 m/s^2 at the
+    start) with its thrust line 5 mm off the spin axis, a 5 N m torque about b2 that turns with
+    the body. The thrust tilts the ring pendulums aft of their radial rest (by
+    a / (Omega^2 k) = 0.045 rad at 60 rpm) and drains them with their tank. Uncontrolled at the
+    nominal damping, fill and 60 rpm from 2 deg, the sloshing vehicle ends the burn at 3.19 deg,
+    its rigid reference at 1.95 deg (the misalignment torque's doing). The agent keeps the
+    nutation down with the same four ANC thrusters.
+
+    ## Dynamics, Action Space, Observation Space, Rewards, Starting State
+
+    As `SpinNutationEnv` (same observation and reward; the engine's propellant is not in the
+    reward's propellant term, which counts the agent's thrusters, but is in
+    `propellant_used_kg`). The starting state adds the engine firing from the reset.
+
+    ## Episode End
+
+    - Termination: as `SpinNutationEnv`, plus the burn's end (`"burn_complete"`, no penalty)
+      and an empty main tank (`"propellant_exhausted"`).
+    - Truncation: 5000 steps (the burn's 100 s).
+
+    ## Arguments
+
+    `gym.make("SloshGym/SpinNutationBurn-v0", ...)`, default task `spin_nutation_burn`
+    (slosh_gym/configs/tasks/spin_nutation_burn.yaml: `spin_nutation` with a `burn` section).
+
+    ## Version History
+
+    * v0: Initial version.
+    """
+
+    task_spec = SPEC_BURN
+
+
+class SpinNutationBurnVectorEnv(SloshVectorEnv):
+    """N ``SpinNutationBurnEnv`` spacecraft in one batch (``gym.make_vec("SloshGym/SpinNutationBurn-v0")``)."""
+
+    task_spec = SPEC_BURN

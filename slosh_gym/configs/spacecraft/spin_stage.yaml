@@ -45,6 +45,11 @@ pendulums:
      pHat_01: [-0.5, -0.8660254037844386, 0.0], pHat_02: [0.8660254037844386, -0.5, 0.0],
      pHat_03: [0.0, 0.0, 1.0], damping: 9.837}
 thrusters:
+  # Main engine for a spinning burn (SloshGym/SpinNutationBurn-v0): 1000 N, Isp 290 s, fed from the main tank,
+  # on the aft face with its line of thrust 5 mm off the spin axis (a 5 N m misalignment torque about b2 at
+  # the loaded CoM); idle in the coast.
+  - {name: main_engine, tank: main_tank, r_ThB_B: [0.005, 0.0, 0.0], direction: [0.0, 0.0, 1.0], max_thrust: 1000.0,
+     isp: 290.0}
   # ANC: axial thrusters on the +-b1 sides (1.1 m from the axis), fore (z = 2.5 m, firing aft) and aft
   # (z = 0, firing forward); anc_p1 + anc_p2 is a +22 N m couple about b2, anc_m1 + anc_m2 a -22 N m one,
   # neither with a net force. Isp 220 s (hydrazine monopropellant).

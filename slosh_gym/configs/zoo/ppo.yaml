@@ -50,7 +50,7 @@ SloshGym/ThrustSteering-v0: *burn
 
 SloshGym/PitchProgram-v0: *burn
 
-SloshGym/SpinNutation-v0:
+SloshGym/SpinNutation-v0: &spin
   n_envs: 16
   n_timesteps: !!float 3e6
   policy: MlpPolicy
@@ -66,3 +66,5 @@ SloshGym/SpinNutation-v0:
   max_grad_norm: 0.5
   learning_rate: lin_1e-3
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-0.5)"
+
+SloshGym/SpinNutationBurn-v0: *spin
