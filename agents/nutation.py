@@ -52,10 +52,10 @@ class NutationControl(MRPFeedback):
         self._couple = {sense: model.thruster_actions(allocate(W, [0.0, sense * big, 0.0, 0.0, 0.0, 0.0],
                                                                self.propellant_rates))
                         for sense in (1.0, -1.0)}
-        self._off = model.thruster_actions(np.zeros(len(self.agent_thrusters)))
+        self._idle = model.thruster_actions(np.zeros(len(self.agent_thrusters)))
         self._firing = np.zeros(0, dtype=bool)
         self._window = np.radians(self.gains["anc_window_deg"])
-        self._on, self._off_deg = np.radians(self.gains["anc_on_deg"]), np.radians(self.gains["anc_off_deg"])
+        self._on_rad, self._off_rad = np.radians(self.gains["anc_on_deg"]), np.radians(self.gains["anc_off_deg"])
 
     def act(self, obs: np.ndarray, env: Any) -> np.ndarray:
         base = getattr(env, "unwrapped", env)
@@ -67,11 +67,11 @@ class NutationControl(MRPFeedback):
             self._firing = np.zeros(o.shape[0], dtype=bool)
         self._firing[self.episode_steps() == 0] = False  # a new episode starts outside the deadband's memory
         estimate = self.observation.read(o, "nutation_estimate")[:, 0]
-        self._firing = np.where(estimate > self._on, True, np.where(estimate < self._off_deg, False, self._firing))
+        self._firing = np.where(estimate > self._on_rad, True, np.where(estimate < self._off_rad, False, self._firing))
         w = self.observation.read(o, "transverse_rate")
         in_window = np.arctan2(np.abs(w[:, 0]), np.abs(w[:, 1])) <= self._window  # omega_t from +-b2
         fire = self._firing & in_window
         action = np.where((fire & (w[:, 1] < 0.0))[:, None], self._couple[1.0],
-                          np.where((fire & (w[:, 1] > 0.0))[:, None], self._couple[-1.0], self._off))
+                          np.where((fire & (w[:, 1] > 0.0))[:, None], self._couple[-1.0], self._idle))
         action = action.astype(np.float32)
         return action[0] if single else action

@@ -73,7 +73,8 @@ TASKS: dict[str, dict[str, Any]] = {
     },
     "spin": {
         "env_id": "SloshGym/SpinNutation-v0", "kwargs": {},
-        "anc": {"anc_window_deg": (20.0, 30.0, 45.0), "anc_on_deg": (0.25, 0.35, 0.45), "anc_off_deg": (0.1, 0.2)},
+        "anc": {"anc_window_deg": (10.0, 20.0, 45.0, 60.0), "anc_on_deg": (0.15, 0.25, 0.45),
+                "anc_off_deg": (0.05, 0.1, 0.2, 0.4)},
         "capture_s": 60.0, "peak_deg": 0.5,
     },
 }
