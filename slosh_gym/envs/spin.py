@@ -50,6 +50,13 @@ class SpinNutationEnv(SloshEnv):
 
     With `slosh: false` the same vehicle has its slosh masses locked at rest: its nutation
     stays constant (to < 1e-3 deg over the episode), so any growth is the liquid's doing.
+    Measured with the classical ANC (`anc`, `agents/nutation.py`; each vehicle's gains from its
+    own search, `python benchmarks/slosh_vs_rigid.py --episodes 40 --env
+    SloshGym/SpinNutation-v0`, 40 held-out seeds, paired 95 % CI), slosh/rigid: propellant
+    x1.82 [1.72, 1.93] (63.9 / 35.2 g per 600 s). The rigid vehicle spends its hydrazine on the
+    capture and nothing after; the sloshing one keeps firing in a limit cycle of its deadband.
+    With the sloshing vehicle's gains on both: propellant x1.58 [1.50, 1.68], nutation RMS
+    x1.32 [1.28, 1.35], final nutation x1.68 [1.54, 1.83].
 
     ## Dynamics
 
