@@ -53,10 +53,11 @@ class SpinNutationEnv(SloshEnv):
     Measured with the classical ANC (`anc`, `agents/nutation.py`; each vehicle's gains from its
     own search, `python benchmarks/slosh_vs_rigid.py --episodes 40 --env
     SloshGym/SpinNutation-v0`, 40 held-out seeds, paired 95 % CI), slosh/rigid: propellant
-    x1.82 [1.72, 1.93] (63.9 / 35.2 g per 600 s). The rigid vehicle spends its hydrazine on the
-    capture and nothing after; the sloshing one keeps firing in a limit cycle of its deadband.
-    With the sloshing vehicle's gains on both: propellant x1.58 [1.50, 1.68], nutation RMS
-    x1.32 [1.28, 1.35], final nutation x1.68 [1.54, 1.83].
+    x1.76 [1.67, 1.86] (54.3 / 30.9 g per 600 s). The rigid vehicle spends its hydrazine on the
+    capture and nothing after (its search stops the capture at 0.4 deg, so its nutation RMS is
+    the larger, x0.54); the sloshing one keeps firing in a limit cycle of its deadband. With the
+    sloshing vehicle's gains on both: propellant x1.43 [1.36, 1.50], nutation RMS x1.22
+    [1.19, 1.25], final nutation x2.02 [1.81, 2.25].
 
     ## Dynamics
 
