@@ -1,7 +1,8 @@
 """Paired comparisons on replayed episodes: slosh/rigid and controller/controller tables.
 
 ``rigid_reference`` runs one policy on the same seeds twice: on the task as configured and on
-its rigid equivalent (``slosh: false``: every slosh mass frozen into its tank's propellant),
+its rigid equivalent (``slosh: false``: every slosh mass locked at its rest position, with the
+same mass properties at every fill),
 after checking that both vehicles start every episode identically (target, attitude, rates,
 observation, randomised hub, thrust and propellant). ``paired_table`` turns two runs'
 per-episode metrics into ratios with paired 95 % CIs (``agents.stats``).
@@ -33,14 +34,18 @@ from slosh_gym.envs import kernels as K
 
 # the metrics a task is judged on, headline first
 BURN_METRICS = ("delta_v_direction_error_deg", "rms_error_deg", "final_error_deg", "propellant_used_kg")
+STEERING_METRICS = ("manoeuvre_settling_time_s", "manoeuvre_residual_error_deg", "final_error_deg", "propellant_used_kg")
 HEADLINE_METRICS = {
     "SloshGym/Pointing-v0": ("settling_time_s", "rms_error_deg", "final_error_deg", "propellant_used_kg"),
     "SloshGym/Burn-v0": BURN_METRICS,
     "SloshGym/Burn-v1": BURN_METRICS,
-    "SloshGym/ThrustSteering-v0": ("manoeuvre_settling_time_s", "manoeuvre_residual_error_deg", "final_error_deg",
-                                   "propellant_used_kg"),
+    "SloshGym/ThrustSteering-v0": STEERING_METRICS,
+    "SloshGym/ThrustSteering-v1": STEERING_METRICS,
     "SloshGym/PitchProgram-v0": ("programme_rms_error_deg", "programme_peak_error_deg", "final_error_deg",
                                  "propellant_used_kg"),
+    # the error is the nutation angle; what ANC is judged on is the propellant it takes to keep it small
+    "SloshGym/SpinNutation-v0": ("propellant_used_kg", "rms_error_deg", "final_error_deg"),
+    "SloshGym/SpinNutationBurn-v0": ("propellant_used_kg", "rms_error_deg", "final_error_deg"),
 }
 DEFAULT_METRICS = ("settling_time_s", "rms_error_deg", "final_error_deg", "propellant_used_kg")
 

@@ -101,12 +101,17 @@ def test_a_cycle_of_base_tasks_is_reported(tmp_path) -> None:
         load_task_config(str(a), "pointing")
 
 
-def test_slosh_off_freezes_the_slosh_masses_into_their_tanks() -> None:
-    rigid = PointingEnv(task="pointing_easy").spacecraft
-    full = PointingEnv().spacecraft
-    assert rigid.n_pendulums == 0 and full.n_pendulums == 4
-    np.testing.assert_allclose(rigid.propellant_masses(), full.propellant_masses())
-    assert rigid.mass_properties()["mass"] == pytest.approx(full.mass_properties()["mass"])
+def test_slosh_off_locks_the_slosh_masses_at_their_rest_positions() -> None:
+    """pointing_easy is Pointing's task with slosh off: the same four pendulums, each locked where it
+    rests, so the nominal vehicles have the same propellant and mass properties."""
+    rigid = PointingEnv(task="pointing_easy")
+    full = PointingEnv()
+    assert [p.locked for p in rigid.model.spacecraft_config.pendulums] == [True] * 4
+    assert [p.locked for p in full.model.spacecraft_config.pendulums] == [False] * 4
+    a, b = rigid.spacecraft, full.spacecraft
+    np.testing.assert_allclose(a.propellant_masses(), b.propellant_masses(), rtol=1e-15)
+    for key, value in b.mass_properties().items():
+        np.testing.assert_allclose(a.mass_properties()[key], value, rtol=1e-14, atol=1e-14, err_msg=key)
 
 
 def test_randomisation_draws_every_quantity_within_its_range() -> None:
