@@ -16,7 +16,8 @@ HELD_OUT = list(range(50_000, 50_008))
 TRAINING_SEEDS = range(1, 6)
 
 
-@pytest.mark.parametrize("name", ["pointing_ppo", "burn_ppo", "pointing_v1_ppo", "thrust_steering_ppo", "burn_v1_ppo"])
+@pytest.mark.parametrize("name", ["pointing_ppo", "burn_ppo", "pointing_v1_ppo", "thrust_steering_ppo", "burn_v1_ppo",
+                                  "thrust_steering_v1_ppo"])
 def test_the_model_is_its_shipped_run_config_at_one_of_its_seeds_from_a_clean_tree(name: str) -> None:
     used = yaml.safe_load((model_path(name) / "config.yaml").read_text())
     info = json.loads((model_path(name) / "run_info.json").read_text())
@@ -58,3 +59,16 @@ def test_burn_v1_held_out_burns_keep_the_delta_v_direction_within_0_3_deg_within
     baseline, _ = run_episodes(load_policy("baseline:mrp_pd_ff_zv@burn_slosh"), "SloshGym/Burn-v1", HELD_OUT)
     assert max(r["delta_v_direction_error_deg"] for r in rows) < 0.3
     assert sum(r["propellant_used_kg"] for r in rows) <= 1.2 * sum(r["propellant_used_kg"] for r in baseline)
+
+
+def test_thrust_steering_v1_held_out_steps_settle_with_less_residual_error_than_the_baseline() -> None:
+    """The allocated-torque policy (model card: residual x0.55 [0.50, 0.61] of mrp_pd_ff's on 100
+    held-out episodes): on these 8 every manoeuvre settles to 0.1 deg, the mean residual error is
+    below the baseline's, at no more of its propellant."""
+    env_id = "SloshGym/ThrustSteering-v1"
+    rows, _ = run_episodes(load_policy("thrust_steering_v1_ppo"), env_id, HELD_OUT, settle_tol_deg=0.1)
+    baseline, _ = run_episodes(load_policy("baseline:mrp_pd_ff"), env_id, HELD_OUT, settle_tol_deg=0.1)
+    assert all(np.isfinite(r["manoeuvre_settling_time_s"]) and r["success"] for r in rows)
+    residual = [np.mean([r["manoeuvre_residual_error_deg"] for r in x]) for x in (rows, baseline)]
+    assert residual[0] < residual[1]
+    assert sum(r["propellant_used_kg"] for r in rows) <= 1.01 * sum(r["propellant_used_kg"] for r in baseline)
