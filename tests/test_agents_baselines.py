@@ -57,8 +57,11 @@ def test_allocation_is_non_negative_bounded_and_exact_when_feasible():
         u = allocate(B, L)
         assert (u >= 0).all() and (u <= 1).all()
         assert np.allclose(B @ u, L, atol=1e-8)
-    big = allocate(B, np.array([500.0, 0.0, 0.0]))  # infeasible: scaled down, never negative
-    assert (big >= 0).all() and big.max() == pytest.approx(1.0)
+    big = allocate(B, np.array([500.0, 0.0, 0.0]))  # infeasible: scaled down along the command
+    # the largest +x torque is the roll couple, 2 x 10 N x 0.9 m, with nothing about y and z
+    np.testing.assert_allclose(B @ big, [18.0, 0.0, 0.0], rtol=0, atol=1e-12)
+    couple = [1.0 if t.name in ("rcs_tx_p1", "rcs_tx_p2") else 0.0 for t in rcs]
+    np.testing.assert_allclose(big, couple, rtol=0, atol=1e-12)
 
 
 def test_thruster_variant_never_commands_negative_throttle_and_settles():

@@ -36,16 +36,29 @@ def test_zero_command_without_friction_conserves_energy_and_momentum() -> None:
     worst, sc = run_drift(memo_with_wheels(), 1e-3, 10.0, record=10)
     for key in QUANTITIES:
         assert worst[key] <= 1e-11, f"{key} drifted {worst[key]:.2e}"
-    assert np.any(sc.wheel_speeds() != [50.0, -80.0, 20.0]), "the hub's rotation must couple into the wheels"
+    # the hub's rotation couples into the wheels: 50, -80, 20 -> 50.2150, -79.7212, 19.2720 rad/s
+    # (measured; 1e-6 rad/s allowed, a millionth of the change)
+    np.testing.assert_allclose(sc.wheel_speeds(), [50.21503574, -79.72117798, 19.2720133], rtol=0, atol=1e-6)
 
 
-def test_motor_torque_is_internal_momentum_is_kept_and_energy_changes() -> None:
+def test_motor_torque_is_internal_momentum_is_kept_and_energy_grows_by_the_motors_work() -> None:
+    """The motors' work is the integral of sum_i u_i Omega_i (torque times the wheel's speed
+    relative to the hub; trapezoid rule on the 1 ms steps: 4e-12 relative measured, 1e-8
+    allowed); the energy grows by it, angular momentum is kept."""
     sc = Spacecraft(memo_with_wheels())
     e0 = sc.energy_momentum()
-    sc.step(1e-3, 5000, wheel_torque=[0.2, -0.1, 0.05])
-    drift = relative_drift(e0, sc.energy_momentum())
+    u = np.array([0.2, -0.1, 0.05])
+    work, power = 0.0, float(u @ sc.wheel_speeds())
+    for _ in range(5000):
+        sc.step(1e-3, 1, wheel_torque=u)
+        work += 0.5 * (power + float(u @ sc.wheel_speeds())) * 1e-3
+        power = float(u @ sc.wheel_speeds())
+    e1 = sc.energy_momentum()
+    drift = relative_drift(e0, e1)
     assert drift["rot_ang_mom_C_N"] <= 1e-11 and drift["orb_ang_mom_N"] <= 1e-11
-    assert drift["rot_energy"] > 1e-4, "the motors do work"
+    gained = (e1["rot_energy"] + e1["orb_energy"]) - (e0["rot_energy"] + e0["orb_energy"])
+    assert gained == pytest.approx(work, rel=1e-8)
+    assert work == pytest.approx(108.052, rel=1e-5)  # measured: the motors do work
 
 
 def test_positive_torque_speeds_the_wheel_up_and_turns_the_hub_the_other_way() -> None:
@@ -68,15 +81,16 @@ def test_wheel_at_max_speed_is_not_driven_further_but_brakes() -> None:
     sc = Spacecraft(one_wheel_hub(speed=100.0, max_speed=100.0))
     sc.step(0.01, 100, wheel_torque=[0.2])
     assert sc.wheel_speeds()[0] == pytest.approx(100.0, abs=1e-12), "no torque that speeds it up"
-    sc.step(0.01, 100, wheel_torque=[-0.2])
-    assert sc.wheel_speeds()[0] < 100.0 - 3.0, "braking is allowed"
+    sc.step(0.01, 100, wheel_torque=[-0.2])  # braking is allowed: the one-axis line, 1 s at -0.2 N m
+    assert sc.wheel_speeds()[0] == pytest.approx(100.0 - 0.2 / 0.05 - 0.2 / (INERTIA - 0.05), rel=1e-12)
 
 
 def test_wheel_below_max_speed_overshoots_by_at_most_one_step() -> None:
     sc = Spacecraft(one_wheel_hub(speed=99.99, max_speed=100.0))
     sc.step(0.01, 200, wheel_torque=[0.2])
     step_gain = 0.2 * 0.01 * (1.0 / 0.05 + 1.0 / (INERTIA - 0.05))
-    assert 100.0 <= sc.wheel_speeds()[0] <= 100.0 + step_gain
+    # the one step that crosses the limit runs at full torque, then the motor stops driving
+    assert sc.wheel_speeds()[0] == pytest.approx(99.99 + step_gain, rel=1e-12)
 
 
 @pytest.mark.parametrize("friction", [{"viscous_friction": 1e-3}, {"coulomb_friction": 2e-3}])

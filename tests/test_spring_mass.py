@@ -57,7 +57,8 @@ def test_damping_takes_the_dampers_work_and_keeps_angular_momentum() -> None:
     e1 = sc.energy_momentum()
     assert relative_drift(e0, e1)["rot_ang_mom_C_N"] <= 1e-11
     lost = (e0["rot_energy"] + e0["orb_energy"]) - (e1["rot_energy"] + e1["orb_energy"])
-    assert lost == pytest.approx(work, rel=1e-5) and work > 0.6  # 0.645 J
+    assert lost == pytest.approx(work, rel=1e-5)
+    assert work == pytest.approx(0.6448, rel=1e-4)  # measured 0.64480 J: the damper does act
 
 
 def test_spring_masses_deplete_with_their_tank_in_proportion() -> None:

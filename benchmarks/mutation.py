@@ -1,0 +1,292 @@
+"""Mutation testing of the modules where the project's claims live (cosmic-ray, ``pip install -e .[mutation]``).
+
+Each scoped module is mutated on its own, one mutant at a time, against only the test files that
+cover it (``SCOPES``): the whole suite per mutant would take minutes. A mutant is *killed* when
+those tests fail or time out, *survives* when they pass; a survivor the tests cannot catch because
+it changes no behaviour is listed with its reason in ``mutation_equivalent.yaml`` beside this script
+and counted apart. The score is killed / (killed + survived that are not equivalent).
+
+numba (``SCOPES[...].jit``): the source-hash cache guard (``slosh_gym.dynamics._cache_guard``)
+drops every kernel's cache when any file of ``slosh_gym/envs`` or the core changes, so a mutant of
+``envs/observation.py`` would recompile all kernels (minutes). Hence:
+
+- ``"cached"``: the module has no compiled code that another file inlines (no compiled code at
+  all, or compiled functions called only from Python, as in ``allocation``). The runs use a
+  session cache folder (``NUMBA_CACHE_DIR``, which makes the guard step aside) warmed by the
+  unmutated run; numba itself recompiles a mutated file's own functions (its cache is keyed on
+  the file's time stamp), every other file's code is loaded from the cache.
+- ``"off"``: compiled code inlined across files (the dynamics), where numba's cache cannot see
+  the change: ``NUMBA_DISABLE_JIT=1`` runs the same functions as plain Python, so each mutant is
+  tested on its own source. Same arithmetic (IEEE doubles); only the covering tests that pass
+  unmutated that way are listed (the unmutated run is checked first).
+- ``"fresh"``: compiled code that needs numba (records in ``envs/kernels.py``): an empty cache
+  folder per mutant, so every mutant recompiles the kernels (about a minute each).
+
+The mutants are made in a copy of the working tree (``benchmarks/.mutation/tree``, refreshed from
+the tracked and unignored files at every run), never in the checkout itself: an interrupted run
+leaves no mutant behind, and the checkout can be tested while a run goes on.
+
+Results are kept in ``benchmarks/.mutation/<module>.sqlite`` (cosmic-ray's session format; a
+rerun resumes, ``--retest`` runs the survivors again after tests were added, ``--fresh`` starts
+over; a changed module source needs ``--fresh``).
+
+    python benchmarks/mutation.py --list
+    nice -n 10 python benchmarks/mutation.py --module allocation
+    nice -n 10 python benchmarks/mutation.py --module kernels --max-mutants 40   # a sample
+    python benchmarks/mutation.py --report                                       # scores, survivors
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import os
+import random
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+try:
+    from cosmic_ray.commands.init import init as init_session
+    from cosmic_ray.mutating import mutate_and_test
+    from cosmic_ray.work_db import WorkDB
+    from cosmic_ray.work_item import TestOutcome, WorkItem, WorkResult
+except ImportError:  # pragma: no cover - the optional extra
+    sys.exit("benchmarks/mutation.py needs cosmic-ray: pip install 'cosmic-ray>=8.7,<9' (extra 'mutation')")
+
+ROOT = Path(__file__).resolve().parent.parent
+STATE = ROOT / "benchmarks" / ".mutation"
+TREE = STATE / "tree"  # the copy of the working tree that is mutated
+EQUIVALENT_FILE = ROOT / "benchmarks" / "mutation_equivalent.yaml"
+# Operators left out: removing ``@jit`` changes only the speed; replacements with or of ``// % **``,
+# the bitwise and shift operators and ``~`` fail at once on floats (a test run each for nothing).
+EXCLUDED_OPERATORS = re.compile(r"core/(RemoveDecorator|ReplaceBinaryOperator_\w*(FloorDiv|Mod|Pow|LShift|RShift|BitOr"
+                                r"|BitAnd|BitXor)\w*|ReplaceUnaryOperator_\w*Invert\w*)$")
+TIMEOUT_FACTOR = 3.0  # a mutant's tests may take this many times the unmutated run (+ 30 s) before it counts as killed
+
+
+@dataclass(frozen=True)
+class Scope:
+    """One mutated module, the test files that cover it and how numba is run (module doc)."""
+
+    module: str
+    tests: tuple[str, ...]
+    jit: str  # "cached", "off" or "fresh"
+
+
+SCOPES: dict[str, Scope] = {
+    "allocation": Scope("slosh_gym/allocation.py", ("tests/test_allocation.py", "tests/test_agents_baselines.py"),
+                        "cached"),
+    "stats": Scope("agents/stats.py", ("tests/test_agents_comparison.py",), "cached"),
+    "run_files": Scope("agents/run_files.py", ("tests/test_run_safety.py",), "cached"),
+    "observation": Scope("slosh_gym/envs/observation.py",
+                         ("tests/test_envs_observation.py", "tests/test_observation_history.py"), "cached"),
+    "randomization": Scope("slosh_gym/envs/randomization.py", ("tests/test_envs_config.py",), "cached"),
+    "kernels": Scope("slosh_gym/envs/kernels.py",
+                     ("tests/test_envs_pointing.py", "tests/test_envs_observation.py", "tests/test_rigid_replay.py"),
+                     "fresh"),
+    "tank_models": Scope("slosh_gym/dynamics/tank_models.py", ("tests/test_tank_models.py",), "off"),
+    "spring_mass": Scope("slosh_gym/dynamics/spring_mass.py", ("tests/test_spring_mass.py",), "off"),
+    "reaction_wheel": Scope("slosh_gym/dynamics/reaction_wheel.py", ("tests/test_reaction_wheels.py",), "off"),
+    "thruster": Scope("slosh_gym/dynamics/thruster.py", ("tests/test_validation_without_basilisk.py",), "off"),
+    "pendulum": Scope("slosh_gym/dynamics/pendulum.py",
+                      ("tests/test_direct_solve.py", "tests/test_validation_without_basilisk.py"), "off"),
+    "equations": Scope("slosh_gym/dynamics/equations.py",
+                       ("tests/test_direct_solve.py", "tests/test_validation_without_basilisk.py"), "off"),
+}
+
+
+def test_command(scope: Scope) -> str:
+    """The pytest run of the scope's tests: stop at the first failure, no random order, no cache."""
+    return " ".join([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:randomly", "-p", "no:cacheprovider",
+                     *scope.tests])
+
+
+def refresh_tree() -> None:
+    """Make TREE a copy of the checkout's tracked and unignored files (time stamps kept, so
+    numba's cache of an unchanged file stays valid); files no longer in the checkout are removed."""
+    listed = subprocess.run(["git", "ls-files", "-co", "--exclude-standard"], cwd=ROOT, check=True,
+                            capture_output=True, text=True).stdout.splitlines()
+    wanted = {Path(f) for f in listed if (ROOT / f).is_file()}
+    if TREE.exists():
+        for path in TREE.rglob("*"):
+            rel = path.relative_to(TREE)
+            if path.is_file() and "__pycache__" not in rel.parts and rel not in wanted:
+                path.unlink()
+    for rel in wanted:
+        source, target = ROOT / rel, TREE / rel
+        if target.exists() and target.stat().st_mtime == source.stat().st_mtime \
+                and target.read_bytes() == source.read_bytes():
+            continue
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(source, target)
+
+
+def _environment(scope: Scope, numba_cache: Path) -> None:
+    """Set this process's environment (inherited by the test runs) for the scope's numba mode."""
+    os.environ["PYTHONPATH"] = os.pathsep.join([str(TREE), *filter(None, [os.environ.get("PYTHONPATH")])])
+    os.environ["NUMBA_CACHE_DIR"] = str(numba_cache)
+    if scope.jit == "off":
+        os.environ["NUMBA_DISABLE_JIT"] = "1"
+    else:
+        os.environ.pop("NUMBA_DISABLE_JIT", None)
+
+
+def _source_hash(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def _position(item: WorkItem) -> tuple:
+    m = item.mutations[0]
+    return (tuple(m.start_pos), m.operator_name, m.occurrence)
+
+
+def _open_session(name: str, scope: Scope, fresh: bool) -> WorkDB:
+    """The scope's session, created (every mutant pending) when missing, stale or ``fresh``."""
+    STATE.mkdir(parents=True, exist_ok=True)
+    db_path, stamp = STATE / f"{name}.sqlite", STATE / f"{name}.sha256"
+    current = _source_hash(ROOT / scope.module)
+    if db_path.exists() and not fresh and stamp.exists() and stamp.read_text() != current:
+        sys.exit(f"{scope.module} changed since its session was made: rerun with --fresh")
+    db = WorkDB(str(db_path), WorkDB.Mode.create)
+    if fresh or db.num_work_items == 0:
+        init_session([TREE / scope.module], db, {})
+        stamp.write_text(current)
+    return db
+
+
+def _changed_lines(diff: str) -> tuple[str, str]:
+    """(original, mutated) source of a one-mutant diff, each line stripped and joined by ' / '."""
+    body = [line for line in diff.splitlines() if not line.startswith(("---", "+++", "@@"))]
+    old = " / ".join(line[1:].strip() for line in body if line.startswith("-"))
+    new = " / ".join(line[1:].strip() for line in body if line.startswith("+"))
+    return old, new
+
+
+def load_equivalent() -> dict[str, list[dict]]:
+    """Module name -> its equivalent mutants (operator, original, mutated, reason)."""
+    if not EQUIVALENT_FILE.exists():
+        return {}
+    data = yaml.safe_load(EQUIVALENT_FILE.read_text()) or {}
+    for name, entries in data.items():
+        for entry in entries:
+            missing = {"operator", "original", "mutated", "reason"} - set(entry)
+            if missing:
+                raise ValueError(f"{EQUIVALENT_FILE.name}: {name} entry {entry!r} lacks {sorted(missing)}")
+    return data
+
+
+def is_equivalent(item: WorkItem, result: WorkResult, entries: Iterable[dict]) -> str | None:
+    """The reason the mutant is listed as equivalent, or None."""
+    mutation = item.mutations[0]
+    old, new = _changed_lines(result.diff or "")
+    for entry in entries:
+        if entry["operator"] == mutation.operator_name and entry["original"] == old and entry["mutated"] == new:
+            return entry["reason"]
+    return None
+
+
+def run_scope(name: str, scope: Scope, max_mutants: int | None, retest: bool, fresh: bool, seed: int) -> None:
+    """Run the scope's pending mutants (a deterministic sample of ``max_mutants`` of them if given)."""
+    numba_cache = STATE / "numba-cache"
+    refresh_tree()
+    os.chdir(TREE)
+    _environment(scope, numba_cache)
+    db = _open_session(name, scope, fresh)
+    done = {item.job_id: result for item, result in db.completed_work_items}
+    todo = [item for item in db.work_items if item.job_id not in done
+            or (retest and done[item.job_id].test_outcome == TestOutcome.SURVIVED)]
+    todo = sorted((i for i in todo if not EXCLUDED_OPERATORS.match(i.mutations[0].operator_name)), key=_position)
+    if max_mutants is not None and len(todo) > max_mutants:
+        todo = sorted(random.Random(seed).sample(todo, max_mutants), key=_position)
+    print(f"{name}: {len(todo)} mutants to run; tests: {' '.join(scope.tests)} "
+          f"(numba: {scope.jit})", flush=True)
+    if not todo:
+        return
+    start = time.perf_counter()
+    baseline = mutate_and_test((), test_command(scope), timeout=3600)
+    elapsed = time.perf_counter() - start
+    if baseline.test_outcome != TestOutcome.SURVIVED:
+        sys.exit(f"{name}: the unmutated tests fail (numba: {scope.jit}):\n{baseline.output}")
+    timeout = TIMEOUT_FACTOR * elapsed + 30.0
+    print(f"  unmutated run {elapsed:.0f} s; timeout per mutant {timeout:.0f} s", flush=True)
+    for n, item in enumerate(todo, 1):
+        if scope.jit == "fresh":
+            per_mutant = Path(tempfile.mkdtemp(prefix="numba-", dir=STATE))
+            os.environ["NUMBA_CACHE_DIR"] = str(per_mutant)
+        result = mutate_and_test(item.mutations, test_command(scope), timeout)
+        if scope.jit == "fresh":
+            shutil.rmtree(per_mutant, ignore_errors=True)
+        db.set_result(item.job_id, result)
+        m = item.mutations[0]
+        print(f"  [{n}/{len(todo)}] {scope.module}:{m.start_pos[0]} {m.operator_name}: "
+              f"{result.test_outcome or result.worker_outcome}", flush=True)
+
+
+def report(names: Iterable[str]) -> None:
+    """Print the score per module and every survivor (file:line, operator, the diff)."""
+    equivalent = load_equivalent()
+    rows = []
+    for name in names:
+        path = STATE / f"{name}.sqlite"
+        if not path.exists():
+            continue
+        db = WorkDB(str(path), WorkDB.Mode.open)
+        killed, survivors, listed, other = 0, [], 0, 0
+        for item, result in sorted(db.completed_work_items, key=lambda pair: _position(pair[0])):
+            if EXCLUDED_OPERATORS.match(item.mutations[0].operator_name):
+                continue
+            if result.test_outcome == TestOutcome.KILLED:
+                killed += 1
+            elif result.test_outcome == TestOutcome.SURVIVED:
+                if is_equivalent(item, result, equivalent.get(name, ())):
+                    listed += 1
+                else:
+                    survivors.append((item, result))
+            else:
+                other += 1  # no mutation possible or the run broke: neither killed nor survived
+        tested = killed + len(survivors)
+        score = 100.0 * killed / tested if tested else float("nan")
+        total = sum(not EXCLUDED_OPERATORS.match(i.mutations[0].operator_name) for i in db.work_items)
+        rows.append((name, total, tested + listed + other, killed, len(survivors), listed, other, score))
+        for item, result in survivors:
+            m = item.mutations[0]
+            print(f"SURVIVED {SCOPES[name].module}:{m.start_pos[0]} {m.operator_name}")
+            print("\n".join("    " + line for line in (result.diff or "").splitlines()[2:]))
+    print(f"\n{'module':<15} {'mutants':>7} {'run':>5} {'killed':>6} {'survived':>8} {'equiv.':>6} "
+          f"{'other':>5} {'score':>7}")
+    for name, total, run, killed, survived, listed, other, score in rows:
+        print(f"{name:<15} {total:>7} {run:>5} {killed:>6} {survived:>8} {listed:>6} {other:>5} {score:>6.1f}%")
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--module", action="append", choices=sorted(SCOPES), help="run this scope (repeatable)")
+    parser.add_argument("--list", action="store_true", help="show the scopes and their tests")
+    parser.add_argument("--report", action="store_true", help="only print the scores and survivors")
+    parser.add_argument("--max-mutants", type=int, help="run at most this many pending mutants (a seeded sample)")
+    parser.add_argument("--seed", type=int, default=0, help="the sample's seed")
+    parser.add_argument("--retest", action="store_true", help="run the survivors again (after adding tests)")
+    parser.add_argument("--fresh", action="store_true", help="discard the scope's session and start over")
+    args = parser.parse_args(argv)
+    if args.list:
+        for name, scope in SCOPES.items():
+            print(f"{name:<15} {scope.module:<40} numba {scope.jit:<6} {' '.join(scope.tests)}")
+        return
+    names = args.module or list(SCOPES)
+    if not args.report:
+        for name in names:
+            run_scope(name, SCOPES[name], args.max_mutants, args.retest, args.fresh, args.seed)
+    report(names)
+
+
+if __name__ == "__main__":
+    main()
