@@ -83,8 +83,10 @@ class Scope:
 
 
 SCOPES: dict[str, Scope] = {
-    "allocation": Scope("slosh_gym/allocation.py", ("tests/test_allocation.py", "tests/test_agents_baselines.py"),
-                        "cached"),
+    "allocation": Scope("slosh_gym/allocation.py",
+                        ("tests/test_allocation.py",
+                         "tests/test_agents_baselines.py::test_allocation_is_non_negative_bounded_and_exact_when_feasible"),
+                        "off"),
     "stats": Scope("agents/stats.py", ("tests/test_agents_comparison.py",), "cached"),
     "run_files": Scope("agents/run_files.py", ("tests/test_run_safety.py",), "cached"),
     "observation": Scope("slosh_gym/envs/observation.py",
@@ -110,24 +112,31 @@ def test_command(scope: Scope) -> str:
                      *scope.tests])
 
 
-def refresh_tree() -> None:
-    """Make TREE a copy of the checkout's tracked and unignored files (time stamps kept, so
-    numba's cache of an unchanged file stays valid); files no longer in the checkout are removed."""
-    listed = subprocess.run(["git", "ls-files", "-co", "--exclude-standard"], cwd=ROOT, check=True,
-                            capture_output=True, text=True).stdout.splitlines()
-    wanted = {Path(f) for f in listed if (ROOT / f).is_file()}
+def _git(*args: str) -> bytes:
+    return subprocess.run(["git", *args], cwd=ROOT, check=True, capture_output=True).stdout
+
+
+def refresh_tree(revision: str | None = None) -> None:
+    """Make TREE a copy of the checkout's tracked and unignored files, or of ``revision``'s files.
+    Only files whose content differs are written (so numba's cache, keyed on a file's time
+    stamp, stays valid for the others, and a mutant left by an interrupted run is undone);
+    files that are not in the source any more are removed."""
+    if revision is None:
+        names = _git("ls-files", "-co", "--exclude-standard").decode().splitlines()
+        wanted = {Path(f): (ROOT / f).read_bytes for f in names if (ROOT / f).is_file()}
+    else:
+        names = _git("ls-tree", "-r", "--name-only", revision).decode().splitlines()
+        wanted = {Path(f): (lambda f=f: _git("show", f"{revision}:{f}")) for f in names}
     if TREE.exists():
         for path in TREE.rglob("*"):
             rel = path.relative_to(TREE)
             if path.is_file() and "__pycache__" not in rel.parts and rel not in wanted:
                 path.unlink()
-    for rel in wanted:
-        source, target = ROOT / rel, TREE / rel
-        if target.exists() and target.stat().st_mtime == source.stat().st_mtime \
-                and target.read_bytes() == source.read_bytes():
-            continue
-        target.parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy2(source, target)
+    for rel, content in wanted.items():
+        target, data = TREE / rel, content()
+        if not target.exists() or target.read_bytes() != data:
+            target.parent.mkdir(parents=True, exist_ok=True)
+            target.write_bytes(data)
 
 
 def _environment(scope: Scope, numba_cache: Path) -> None:
@@ -153,7 +162,7 @@ def _open_session(name: str, scope: Scope, fresh: bool) -> WorkDB:
     """The scope's session, created (every mutant pending) when missing, stale or ``fresh``."""
     STATE.mkdir(parents=True, exist_ok=True)
     db_path, stamp = STATE / f"{name}.sqlite", STATE / f"{name}.sha256"
-    current = _source_hash(ROOT / scope.module)
+    current = _source_hash(TREE / scope.module)
     if db_path.exists() and not fresh and stamp.exists() and stamp.read_text() != current:
         sys.exit(f"{scope.module} changed since its session was made: rerun with --fresh")
     db = WorkDB(str(db_path), WorkDB.Mode.create)
@@ -194,10 +203,12 @@ def is_equivalent(item: WorkItem, result: WorkResult, entries: Iterable[dict]) -
     return None
 
 
-def run_scope(name: str, scope: Scope, max_mutants: int | None, retest: bool, fresh: bool, seed: int) -> None:
-    """Run the scope's pending mutants (a deterministic sample of ``max_mutants`` of them if given)."""
+def run_scope(name: str, scope: Scope, max_mutants: int | None, retest: bool, fresh: bool, seed: int,
+              revision: str | None) -> None:
+    """Run the scope's pending mutants (a deterministic sample of ``max_mutants`` of them if given)
+    against the checkout's tests, or ``revision``'s."""
     numba_cache = STATE / "numba-cache"
-    refresh_tree()
+    refresh_tree(revision)
     os.chdir(TREE)
     _environment(scope, numba_cache)
     db = _open_session(name, scope, fresh)
@@ -276,6 +287,8 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--seed", type=int, default=0, help="the sample's seed")
     parser.add_argument("--retest", action="store_true", help="run the survivors again (after adding tests)")
     parser.add_argument("--fresh", action="store_true", help="discard the scope's session and start over")
+    parser.add_argument("--revision", help="mutate and test this git revision's files instead of the checkout's "
+                                           "(e.g. the score before new tests)")
     args = parser.parse_args(argv)
     if args.list:
         for name, scope in SCOPES.items():
@@ -284,7 +297,7 @@ def main(argv: list[str] | None = None) -> None:
     names = args.module or list(SCOPES)
     if not args.report:
         for name in names:
-            run_scope(name, SCOPES[name], args.max_mutants, args.retest, args.fresh, args.seed)
+            run_scope(name, SCOPES[name], args.max_mutants, args.retest, args.fresh, args.seed, args.revision)
     report(names)
 
 

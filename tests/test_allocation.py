@@ -142,6 +142,21 @@ def test_the_kick_stage_with_an_offset_com_never_cycles() -> None:
         np.testing.assert_allclose(B @ u, s * L, rtol=0, atol=1e-11 * max(np.abs(L).max(), 1.0))
 
 
+def test_the_allocators_propellant_cost_is_what_the_dynamics_burn() -> None:
+    """propellant_rates, the cost the allocator minimises, is the mass flow the spacecraft's
+    thrusters draw: 1 s of two RCS thrusters (one at full, one at half throttle) uses the rates'
+    sum to 2.4e-10 relative (measured: grams taken from the tanks' 400 kg), 1e-8 allowed."""
+    cfg = load_spacecraft_config("geo_sat_2000kg")
+    rcs = [i for i, t in enumerate(cfg.thrusters) if t.name.startswith("rcs_")]
+    rates = propellant_rates([cfg.thrusters[i] for i in rcs])
+    sc = Spacecraft(cfg)
+    m0 = sc.propellant_masses().sum()
+    throttle = np.zeros(len(cfg.thrusters))
+    throttle[rcs[0]], throttle[rcs[5]] = 1.0, 0.5
+    sc.step(0.01, 100, throttle=throttle)
+    assert m0 - sc.propellant_masses().sum() == pytest.approx(rates[0] + 0.5 * rates[5], rel=1e-8)
+
+
 def test_zero_command_fires_nothing() -> None:
     rcs, r_C = rcs_about_com("geo_sat_2000kg")
     u, s = allocate_scaled(rcs_torque_matrix(rcs, r_C), np.zeros(3))

@@ -319,10 +319,17 @@ def test_burnout_on_a_step_boundary_and_basilisks_own_behaviour() -> None:
     ours = run_slosh_gym(cfg, dt, 10.0, [1.0])
     bsk = run_basilisk(cfg, dt, 10.0, [1.0])
     k = int(round(S.BURNOUT_TIME / dt))
+    assert ours.data["propellant"][k, 0] == 0.0  # ours: empty at the boundary
     d_fuel = abs(bsk.data["propellant"][k, 0] - ours.data["propellant"][k, 0])
-    assert d_fuel == pytest.approx(0.0, abs=1e-12) or d_fuel == pytest.approx(mdot * dt / 6, rel=1e-6)
     dp = np.linalg.norm(ours.data["lin_mom_N"][-1] - bsk.data["lin_mom_N"][-1])
-    assert dp <= S.THRUST * dt * 1.02
+    # which case holds is Basilisk's round-off (seen here: the stage at <= 0); each is checked
+    # whole, the fuel and the impulse together (F dt: 14.99957 N s measured against 15, 1e-4 allowed)
+    if bsk.data["propellant"][k, 0] == 0.0:
+        assert d_fuel == 0.0 and dp == pytest.approx(0.0, abs=1e-4 * S.THRUST * dt)
+    else:
+        assert d_fuel == pytest.approx(mdot * dt / 6, rel=1e-6)
+        assert bsk.data["propellant"][k + 1, 0] == 0.0  # burnt in the next full-thrust step
+        assert dp == pytest.approx(S.THRUST * dt, rel=1e-4)
 
     s = S.scenario("burnout_two_slosh_masses")
     native = run_basilisk(s.config, s.dt, s.duration, s.throttle, options=BasiliskOptions(stop_thrust_when_empty=False))
