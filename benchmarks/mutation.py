@@ -53,6 +53,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import yaml
+from attrs import evolve
 
 try:
     from cosmic_ray.commands.init import init as init_session
@@ -64,7 +65,6 @@ except ImportError:  # pragma: no cover - the optional extra
 
 ROOT = Path(__file__).resolve().parent.parent
 STATE = ROOT / "benchmarks" / ".mutation"
-TREE = STATE / "tree"  # the copy of the working tree that is mutated
 EQUIVALENT_FILE = ROOT / "benchmarks" / "mutation_equivalent.yaml"
 # Operators left out: removing ``@jit`` changes only the speed; replacements with or of ``// % **``,
 # the bitwise and shift operators and ``~`` fail at once on floats (a test run each for nothing).
@@ -85,6 +85,7 @@ class Scope:
 SCOPES: dict[str, Scope] = {
     "allocation": Scope("slosh_gym/allocation.py",
                         ("tests/test_allocation.py",
+                         "tests/test_agents_baselines.py::test_nnls_matches_a_brute_force_check",
                          "tests/test_agents_baselines.py::test_allocation_is_non_negative_bounded_and_exact_when_feasible"),
                         "off"),
     "stats": Scope("agents/stats.py", ("tests/test_agents_comparison.py",), "cached"),
@@ -116,8 +117,13 @@ def _git(*args: str) -> bytes:
     return subprocess.run(["git", *args], cwd=ROOT, check=True, capture_output=True).stdout
 
 
+def tree_for(revision: str | None) -> Path:
+    """The folder where the checkout's (or ``revision``'s) copy is mutated."""
+    return STATE / ("tree" if revision is None else f"tree-{revision}")
+
+
 def refresh_tree(revision: str | None = None) -> None:
-    """Make TREE a copy of the checkout's tracked and unignored files, or of ``revision``'s files.
+    """Make ``tree_for(revision)`` a copy of the checkout's tracked and unignored files, or of ``revision``'s files.
     Only files whose content differs are written (so numba's cache, keyed on a file's time
     stamp, stays valid for the others, and a mutant left by an interrupted run is undone);
     files that are not in the source any more are removed."""
@@ -127,21 +133,22 @@ def refresh_tree(revision: str | None = None) -> None:
     else:
         names = _git("ls-tree", "-r", "--name-only", revision).decode().splitlines()
         wanted = {Path(f): (lambda f=f: _git("show", f"{revision}:{f}")) for f in names}
-    if TREE.exists():
-        for path in TREE.rglob("*"):
-            rel = path.relative_to(TREE)
+    tree = tree_for(revision)
+    if tree.exists():
+        for path in tree.rglob("*"):
+            rel = path.relative_to(tree)
             if path.is_file() and "__pycache__" not in rel.parts and rel not in wanted:
                 path.unlink()
     for rel, content in wanted.items():
-        target, data = TREE / rel, content()
+        target, data = tree / rel, content()
         if not target.exists() or target.read_bytes() != data:
             target.parent.mkdir(parents=True, exist_ok=True)
             target.write_bytes(data)
 
 
-def _environment(scope: Scope, numba_cache: Path) -> None:
+def _environment(scope: Scope, numba_cache: Path, tree: Path) -> None:
     """Set this process's environment (inherited by the test runs) for the scope's numba mode."""
-    os.environ["PYTHONPATH"] = os.pathsep.join([str(TREE), *filter(None, [os.environ.get("PYTHONPATH")])])
+    os.environ["PYTHONPATH"] = os.pathsep.join([str(tree), *filter(None, [os.environ.get("PYTHONPATH")])])
     os.environ["NUMBA_CACHE_DIR"] = str(numba_cache)
     if scope.jit == "off":
         os.environ["NUMBA_DISABLE_JIT"] = "1"
@@ -158,16 +165,16 @@ def _position(item: WorkItem) -> tuple:
     return (tuple(m.start_pos), m.operator_name, m.occurrence)
 
 
-def _open_session(name: str, scope: Scope, fresh: bool) -> WorkDB:
+def _open_session(name: str, scope: Scope, fresh: bool, tree: Path) -> WorkDB:
     """The scope's session, created (every mutant pending) when missing, stale or ``fresh``."""
     STATE.mkdir(parents=True, exist_ok=True)
     db_path, stamp = STATE / f"{name}.sqlite", STATE / f"{name}.sha256"
-    current = _source_hash(TREE / scope.module)
+    current = _source_hash(tree / scope.module)
     if db_path.exists() and not fresh and stamp.exists() and stamp.read_text() != current:
         sys.exit(f"{scope.module} changed since its session was made: rerun with --fresh")
     db = WorkDB(str(db_path), WorkDB.Mode.create)
     if fresh or db.num_work_items == 0:
-        init_session([TREE / scope.module], db, {})
+        init_session([Path(scope.module)], db, {})  # relative: the same session serves every tree
         stamp.write_text(current)
     return db
 
@@ -209,9 +216,10 @@ def run_scope(name: str, scope: Scope, max_mutants: int | None, retest: bool, fr
     against the checkout's tests, or ``revision``'s."""
     numba_cache = STATE / "numba-cache"
     refresh_tree(revision)
-    os.chdir(TREE)
-    _environment(scope, numba_cache)
-    db = _open_session(name, scope, fresh)
+    tree = tree_for(revision)
+    os.chdir(tree)
+    _environment(scope, numba_cache, tree)
+    db = _open_session(name, scope, fresh, tree)
     done = {item.job_id: result for item, result in db.completed_work_items}
     todo = [item for item in db.work_items if item.job_id not in done
             or (retest and done[item.job_id].test_outcome == TestOutcome.SURVIVED)]
@@ -233,7 +241,8 @@ def run_scope(name: str, scope: Scope, max_mutants: int | None, retest: bool, fr
         if scope.jit == "fresh":
             per_mutant = Path(tempfile.mkdtemp(prefix="numba-", dir=STATE))
             os.environ["NUMBA_CACHE_DIR"] = str(per_mutant)
-        result = mutate_and_test(item.mutations, test_command(scope), timeout)
+        here = tuple(evolve(m, module_path=Path(scope.module)) for m in item.mutations)  # in this tree
+        result = mutate_and_test(here, test_command(scope), timeout)
         if scope.jit == "fresh":
             shutil.rmtree(per_mutant, ignore_errors=True)
         db.set_result(item.job_id, result)
@@ -271,7 +280,8 @@ def report(names: Iterable[str]) -> None:
         for item, result in survivors:
             m = item.mutations[0]
             print(f"SURVIVED {SCOPES[name].module}:{m.start_pos[0]} {m.operator_name}")
-            print("\n".join("    " + line for line in (result.diff or "").splitlines()[2:]))
+            print("\n".join("    " + line for line in (result.diff or "").splitlines()
+                             if not line.startswith(("---", "+++"))))
     print(f"\n{'module':<15} {'mutants':>7} {'run':>5} {'killed':>6} {'survived':>8} {'equiv.':>6} "
           f"{'other':>5} {'score':>7}")
     for name, total, run, killed, survived, listed, other, score in rows:

@@ -8,7 +8,7 @@ import pytest
 from agents.baselines import make_baseline
 from agents.cli import main
 from agents.comparison import Horizons, headline_metrics, metric_values, paired_table, rigid_reference
-from agents.stats import paired_ratio
+from agents.stats import PairedRatio, paired_ratio
 
 # Burn-v0 on kick_stage, 20 s, the 18 % slosh mass released 30 deg off its rest direction
 EXCITED = {"spacecraft": "kick_stage", "initial": {"slosh_angle_deg": 30.0, "max_error_deg": 1.0},
@@ -26,15 +26,64 @@ def test_paired_ratio_is_the_ratio_of_means_with_an_interval_around_it() -> None
     assert (same.ratio, same.low, same.high) == (1.0, 1.0, 1.0) and not same.excludes(1.0)
 
 
+def test_the_ratio_is_of_the_means_not_the_mean_of_per_episode_ratios() -> None:
+    """a = (0, 3), b = (1, 2): mean(a) / mean(b) = 1, while the per-episode ratios average 0.75;
+    an episode with 0 in one run counts (module doc)."""
+    assert paired_ratio([0.0, 3.0], [1.0, 2.0]).ratio == 1.0
+
+
+def test_the_interval_is_the_normal_one_for_a_large_sample() -> None:
+    """b = 1, a = 1 + N(0, 0.1^2) over 400 episodes: the ratio is mean(a), and the paired
+    bootstrap 95 % interval is close to the normal one, mean(a) -+ 1.96 s / sqrt(n) (half-width
+    0.0091 here; measured within 0.3 % of it on either side, 3 % allowed); a 50 % interval is
+    0.674 / 1.96 as wide (measured within 1 %, 5 % allowed)."""
+    rng = np.random.default_rng(7)
+    a = 1.0 + rng.normal(0.0, 0.1, 400)
+    r = paired_ratio(a, np.ones(400))
+    half = 1.959964 * a.std(ddof=1) / np.sqrt(a.size)
+    assert r.ratio == pytest.approx(a.mean(), rel=1e-15) and r.n == 400
+    assert r.ratio - r.low == pytest.approx(half, rel=0.03)
+    assert r.high - r.ratio == pytest.approx(half, rel=0.03)
+    narrow = paired_ratio(a, np.ones(400), confidence=0.5)
+    assert narrow.high - narrow.low == pytest.approx((r.high - r.low) * 0.674490 / 1.959964, rel=0.05)
+    assert paired_ratio(a, np.ones(400), seed=1) != r  # another seed, other resamples
+    assert paired_ratio(a, np.ones(400)) == r  # the same seed: reproducible
+
+
+def test_resamples_with_no_b_are_left_out() -> None:
+    """b = (0, 1): a quarter of the resamples of the 2 pairs pick only the first, whose b sums
+    to 0; they are dropped, and the interval spans the others: 4 / 2 (the second pair twice)
+    and 3 / 1 (both pairs)."""
+    r = paired_ratio([1.0, 2.0], [0.0, 1.0])
+    assert r.ratio == 3.0 and r.low == 2.0 and r.high == 3.0
+
+
+def test_an_interval_excludes_a_value_only_when_it_lies_wholly_on_one_side() -> None:
+    assert PairedRatio(1.2, 1.1, 1.3, 5).excludes(1.0)
+    assert PairedRatio(0.8, 0.7, 0.9, 5).excludes(1.0)
+    assert not PairedRatio(1.0, 0.9, 1.1, 5).excludes(1.0)
+    assert not PairedRatio(1.1, 1.0, 1.2, 5).excludes(1.0) and not PairedRatio(0.9, 0.8, 1.0, 5).excludes(1.0)
+    assert str(PairedRatio(1.5, 1.404, 1.6, 5)) == "x1.50 [1.40, 1.60]"
+
+
 @pytest.mark.parametrize("a,b,message", [
     ([1.0, 2.0], [1.0], "same length"),
     ([1.0], [1.0], "at least 2 pairs"),
     ([1.0, np.nan], [1.0, 1.0], "finite"),
     ([1.0, 1.0], [0.0, 0.0], "positive sum of b"),
+    ([1.0, -1.0], [1.0, 1.0], "values must be >= 0"),
+    ([1.0, 1.0], [1.0, -0.5], "values must be >= 0"),
+    ([[1.0, 1.0]], [[1.0, 1.0]], "1-D"),
 ])
 def test_paired_ratio_rejects_bad_input(a: list[float], b: list[float], message: str) -> None:
     with pytest.raises(ValueError, match=message):
         paired_ratio(a, b)
+
+
+@pytest.mark.parametrize("confidence", [0.0, 1.0, 1.5])
+def test_the_confidence_must_lie_strictly_between_0_and_1(confidence: float) -> None:
+    with pytest.raises(ValueError, match=rf"confidence must be in \(0, 1\) \(got {confidence}\)"):
+        paired_ratio([1.0, 2.0], [1.0, 1.0], confidence=confidence)
 
 
 def test_v1_envs_are_judged_on_their_v0_headline_metrics() -> None:

@@ -1,0 +1,32 @@
+# Surviving mutants that change no behaviour, per scope of benchmarks/mutation.py.
+# A survivor matches an entry by its operator and its changed source line before and after
+# (stripped; several lines joined by " / "). Every entry says why no test can catch it.
+allocation:
+  - operator: core/NumberReplacer
+    original: "step, leave, leave_at = hi[enter] - lo[enter], -1, 0.0  # a bound flip unless a basic variable blocks"
+    mutated: "step, leave, leave_at = hi[enter] - lo[enter], -1, -1.0  # a bound flip unless a basic variable blocks"
+    reason: >-
+      leave_at's start value is never read: it is used only when a blocking variable was found
+      (leave >= 0), and the loop that finds it sets leave_at with it.
+  - operator: core/ReplaceComparisonOperator_GtE_Is
+    original: "full = x[n] >= hi[n]  # the whole command: s = 1 exactly"
+    mutated: "full = x[n] is hi[n]  # the whole command: s = 1 exactly"
+    reason: >-
+      With full always False, s = min(t a / k, 1) with t = k / a at the bound; a is k or 1, so
+      (k / a) a / k is 1 exactly in IEEE arithmetic (x / x = 1, 1 x = x): the same s.
+  - operator: core/ReplaceBinaryOperator_Mul_Add
+    original: "u, s, status = _allocate(W, command, cost, 50 * (n + 2 * W.shape[0] + 1))"
+    mutated: "u, s, status = _allocate(W, command, cost, 50 * (n + 2 + W.shape[0] + 1))"
+    reason: >-
+      The iteration cap is a guard against cycling: Bland's rule terminates in a few dozen
+      pivots on problems of this size, far below either cap (50 (n + m + 3) >= 750 here).
+  - operator: core/NumberReplacer
+    original: "u, s, status = _allocate(W, command, cost, 50 * (n + 2 * W.shape[0] + 1))"
+    mutated: "u, s, status = _allocate(W, command, cost, 50 * (n + 2 * W.shape[0] + 0))"
+    reason: The iteration cap, 50 fewer pivots; never reached (see the entry above).
+  - operator: core/ReplaceBinaryOperator_Mul_Add
+    original: "probe = 1e3 * max(np.abs(W).sum(axis=1).max(initial=0.0), 1.0)  # beyond any attainable torque"
+    mutated: "probe = 1e3 + max(np.abs(W).sum(axis=1).max(initial=0.0), 1.0)  # beyond any attainable torque"
+    reason: >-
+      The probe only has to lie beyond the attainable torque (at most the row sums of |W|);
+      1e3 plus that bound does too, and the envelope is the scale times the probe either way.
