@@ -90,8 +90,8 @@ SCOPES: dict[str, Scope] = {
                         "off"),
     "stats": Scope("agents/stats.py", ("tests/test_agents_comparison.py",), "cached"),
     "run_files": Scope("agents/run_files.py", ("tests/test_run_safety.py",), "cached"),
-    "observation": Scope("slosh_gym/envs/observation.py",
-                         ("tests/test_envs_observation.py", "tests/test_observation_history.py"), "cached"),
+    # test_observation_history.py trains PPO (minutes per mutant): left out
+    "observation": Scope("slosh_gym/envs/observation.py", ("tests/test_envs_observation.py",), "cached"),
     "randomization": Scope("slosh_gym/envs/randomization.py", ("tests/test_envs_config.py",), "cached"),
     "kernels": Scope("slosh_gym/envs/kernels.py",
                      ("tests/test_envs_pointing.py", "tests/test_envs_observation.py", "tests/test_rigid_replay.py"),
@@ -221,8 +221,11 @@ def run_scope(name: str, scope: Scope, max_mutants: int | None, retest: bool, fr
     _environment(scope, numba_cache, tree)
     db = _open_session(name, scope, fresh, tree)
     done = {item.job_id: result for item, result in db.completed_work_items}
-    todo = [item for item in db.work_items if item.job_id not in done
-            or (retest and done[item.job_id].test_outcome == TestOutcome.SURVIVED)]
+    if retest:  # only the survivors, against today's tests
+        todo = [item for item in db.work_items if item.job_id in done
+                and done[item.job_id].test_outcome == TestOutcome.SURVIVED]
+    else:
+        todo = [item for item in db.work_items if item.job_id not in done]
     todo = sorted((i for i in todo if not EXCLUDED_OPERATORS.match(i.mutations[0].operator_name)), key=_position)
     if max_mutants is not None and len(todo) > max_mutants:
         todo = sorted(random.Random(seed).sample(todo, max_mutants), key=_position)
@@ -295,7 +298,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--report", action="store_true", help="only print the scores and survivors")
     parser.add_argument("--max-mutants", type=int, help="run at most this many pending mutants (a seeded sample)")
     parser.add_argument("--seed", type=int, default=0, help="the sample's seed")
-    parser.add_argument("--retest", action="store_true", help="run the survivors again (after adding tests)")
+    parser.add_argument("--retest", action="store_true", help="run only the survivors again (after adding tests)")
     parser.add_argument("--fresh", action="store_true", help="discard the scope's session and start over")
     parser.add_argument("--revision", help="mutate and test this git revision's files instead of the checkout's "
                                            "(e.g. the score before new tests)")

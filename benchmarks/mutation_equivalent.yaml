@@ -30,3 +30,19 @@ allocation:
     reason: >-
       The probe only has to lie beyond the attainable torque (at most the row sums of |W|);
       1e3 plus that bound does too, and the envelope is the scale times the probe either way.
+stats:
+  - operator: core/ReplaceComparisonOperator_LtE_Eq
+    original: "if (x < 0).any() or (y < 0).any() or y.sum() <= 0.0:"
+    mutated: "if (x < 0).any() or (y < 0).any() or y.sum() == 0.0:"
+    reason: >-
+      Negative values of b are refused by the term before, so the sum of b is never below 0:
+      <= 0 and == 0 reject the same inputs.
+observation:
+  - operator: core/ReplaceComparisonOperator_NotEq_Lt
+    original: "if len(set(names)) != len(names):"
+    mutated: "if len(set(names)) < len(names):"
+    reason: A set of the names never has more members than the names, so != and < agree.
+  - operator: core/NumberReplacer
+    original: "return slice(self.offsets[name], self.offsets[name] + self._scale[name].shape[0])"
+    mutated: "return slice(self.offsets[name], self.offsets[name] + self._scale[name].shape[ -1])"
+    reason: The scales are broadcast to one dimension (size,), so shape[0] and shape[-1] are the same.

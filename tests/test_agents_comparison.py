@@ -74,6 +74,7 @@ def test_an_interval_excludes_a_value_only_when_it_lies_wholly_on_one_side() -> 
     ([1.0, -1.0], [1.0, 1.0], "values must be >= 0"),
     ([1.0, 1.0], [1.0, -0.5], "values must be >= 0"),
     ([[1.0, 1.0]], [[1.0, 1.0]], "1-D"),
+    (1.0, 1.0, "1-D"),
 ])
 def test_paired_ratio_rejects_bad_input(a: list[float], b: list[float], message: str) -> None:
     with pytest.raises(ValueError, match=message):

@@ -6,10 +6,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from scipy.optimize import linprog
+from scipy.optimize import nnls as scipy_nnls
 
 from slosh_gym.allocation import (
     allocate,
     allocate_scaled,
+    nnls,
     propellant_rates,
     rcs_force_matrix,
     rcs_torque_matrix,
@@ -155,6 +157,17 @@ def test_the_allocators_propellant_cost_is_what_the_dynamics_burn() -> None:
     throttle[rcs[0]], throttle[rcs[5]] = 1.0, 0.5
     sc.step(0.01, 100, throttle=throttle)
     assert m0 - sc.propellant_masses().sum() == pytest.approx(rates[0] + 0.5 * rates[5], rel=1e-8)
+
+
+def test_nnls_matches_scipys_on_wide_and_tall_problems() -> None:
+    """Lawson-Hanson against scipy.optimize.nnls on 300 random problems, wide (the couples of the
+    desaturation) and tall (where adding a variable drives another negative and the inner loop
+    steps back): the same minimiser to 1e-9 (6e-14 measured)."""
+    rng = np.random.default_rng(5)
+    for case in range(300):
+        m, n = [(3, 8), (6, 12), (8, 4), (10, 6)][case % 4]
+        A, b = rng.normal(size=(m, n)), rng.normal(size=m)
+        np.testing.assert_allclose(nnls(A, b), scipy_nnls(A, b)[0], rtol=0, atol=1e-9)
 
 
 def test_zero_command_fires_nothing() -> None:

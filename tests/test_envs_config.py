@@ -11,7 +11,10 @@ import pytest
 import slosh_gym  # noqa: F401  (registers the environments)
 from slosh_gym.config import load_spacecraft_config, to_dict
 from slosh_gym.dynamics import layout as L
+from slosh_gym.dynamics.pendulum import P_PEND_DAMP
+from slosh_gym.dynamics.registry import PENDULUM
 from slosh_gym.envs import BurnEnv, PointingEnv
+from slosh_gym.envs.randomization import Randomizer
 from slosh_gym.envs.task import load_task_config
 from slosh_gym.resources import locate_config
 from tests.helpers import NO_RANDOMIZATION
@@ -156,3 +159,33 @@ def test_without_randomisation_a_reset_keeps_the_nominal_spacecraft() -> None:
     env.reset(seed=1)
     np.testing.assert_array_equal(env.spacecraft.p, env.model.p0)
     np.testing.assert_array_equal(env.spacecraft.propellant_masses(), PointingEnv().spacecraft.propellant_masses())
+
+
+def test_the_drawn_spacecraft_is_what_the_dynamics_fly() -> None:
+    """Ranges of one value, so every draw is known: half-full tanks, each pendulum at its
+    nominal share of its tank (Pointing-v0: 4 pendulums) times 0.5, rods 0.8 times as long as
+    the dynamics' nominal ones, damping 1.5 times; the tanks keep 0.5 of their capacity in all."""
+    fixed = {**NO_RANDOMIZATION, "fill_fraction": [0.5, 0.5], "slosh_mass_scale": [0.5, 0.5],
+             "slosh_length_scale": [0.8, 0.8], "slosh_damping_scale": [1.5, 1.5]}
+    nominal, env = PointingEnv(randomization=NO_RANDOMIZATION), PointingEnv(randomization=fixed)
+    nominal.reset(seed=0)
+    env.reset(seed=0)
+    sc, sc0 = env.spacecraft, nominal.spacecraft
+    capacity = np.array([t.capacity for t in sc.config.tanks])
+    np.testing.assert_allclose(sc.propellant_masses(), 0.5 * capacity, rtol=1e-12)
+    tank = [next(i for i, t in enumerate(sc.config.tanks) if t.name == p.tank) for p in sc.config.pendulums]
+    share = sc0.pendulum_states()[:, 4] / sc0.propellant_masses()[tank]
+    np.testing.assert_allclose(sc.pendulum_states()[:, 4], 0.5 * share * 0.5 * capacity[tank], rtol=1e-12)
+    np.testing.assert_allclose(np.linalg.norm(sc.slosh_positions()[0], axis=1),
+                               0.8 * np.linalg.norm(sc0.slosh_positions()[0], axis=1), rtol=1e-12)
+    damping = L.table(sc.ip, PENDULUM)[:, L.ROW_P, None] + P_PEND_DAMP + np.arange(9)
+    np.testing.assert_allclose(sc.p[damping], 1.5 * sc0.p[damping], rtol=1e-15)
+    assert np.abs(sc0.p[damping]).max() > 0.0
+
+
+def test_the_rigid_twin_draws_for_any_count_of_pendulums_a_sloshing_spacecraft_only_for_its_own() -> None:
+    model = PointingEnv().model
+    for count in (3, 5):
+        message = rf"drawn_pendulums: must be the spacecraft's 4 pendulums.*\(got {count}\)"
+        with pytest.raises(ValueError, match=message):
+            Randomizer(model.task.randomization, model.spacecraft_config, model.ip, model.p0, model.x0, count)

@@ -75,3 +75,29 @@ def test_kernels_write_each_entry_where_the_table_puts_it() -> None:
         for k in (0, 2):
             np.testing.assert_array_equal(ours.model.observation.read(obs[k], name),
                                           theirs.model.observation.read(obs[k + 1], name))
+
+
+def test_every_entry_has_its_documented_range_and_reads_as_its_physical_quantity() -> None:
+    """The wheeled spacecraft observing its slosh, after one step: each entry's Box range is the
+    documented one, and read() gives the quantity it names (float32 rounding: 1e-6 relative)."""
+    env = PointingEnv(spacecraft="geo_sat_2000kg_wheels", action_mode="wheels", observe_slosh=True)
+    env.reset(seed=3)
+    action = np.array([0.5, -0.25, 1.0, -1.0], dtype=np.float32)
+    obs = env.step(action)[0]
+    layout, sc = env.model.observation, env.spacecraft
+    ranges = {"attitude_error": (-1.0, 1.0), "rate": (-1.0, 1.0), "fuel": (0.0, 1.0), "previous_action": (-1.0, 1.0),
+              "wheel_speeds": (-1.0, 1.0), "slosh": (-1.0, 1.0)}
+    assert set(layout.names) == set(ranges)
+    for name, (low, high) in ranges.items():
+        part = layout.slice(name)
+        assert (env.observation_space.low[part] == low).all() and (env.observation_space.high[part] == high).all()
+    np.testing.assert_allclose(layout.read(obs, "previous_action"), action, rtol=1e-6)
+    np.testing.assert_allclose(layout.read(obs, "wheel_speeds"), sc.wheel_speeds(), rtol=1e-6)
+    capacity = np.array([t.capacity for t in env.model.spacecraft_config.tanks])
+    np.testing.assert_allclose(layout.read(obs, "fuel"), sc.propellant_masses() / capacity, rtol=1e-6)
+    pos, vel = sc.slosh_positions()
+    length = np.linalg.norm(pos, axis=1, keepdims=True)
+    slosh = layout.read(obs, "slosh").reshape(-1, 6)
+    np.testing.assert_allclose(slosh[:, :3], pos / length, rtol=0, atol=1e-6)  # the rod's direction in B
+    np.testing.assert_allclose(slosh[:, 3:], vel / length, rtol=1e-6, atol=1e-9)  # its rate [1/s]
+    assert np.abs(vel).max() > 0.0
