@@ -46,3 +46,8 @@ observation:
     original: "return slice(self.offsets[name], self.offsets[name] + self._scale[name].shape[0])"
     mutated: "return slice(self.offsets[name], self.offsets[name] + self._scale[name].shape[ -1])"
     reason: The scales are broadcast to one dimension (size,), so shape[0] and shape[-1] are the same.
+randomization:
+  - operator: core/ReplaceBinaryOperator_Add_Sub
+    original: "self.i_tank_mass = L.table(ip, TANK)[:, L.ROW_X] + X_TANK_MASS"
+    mutated: "self.i_tank_mass = L.table(ip, TANK)[:, L.ROW_X] - X_TANK_MASS"
+    reason: X_TANK_MASS is 0 (the tank's mass is the first of its states), so + and - give the same index.

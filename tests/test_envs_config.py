@@ -173,7 +173,7 @@ def test_the_drawn_spacecraft_is_what_the_dynamics_fly() -> None:
     sc, sc0 = env.spacecraft, nominal.spacecraft
     capacity = np.array([t.capacity for t in sc.config.tanks])
     np.testing.assert_allclose(sc.propellant_masses(), 0.5 * capacity, rtol=1e-12)
-    tank = [next(i for i, t in enumerate(sc.config.tanks) if t.name == p.tank) for p in sc.config.pendulums]
+    tank = _tank_of(sc)
     share = sc0.pendulum_states()[:, 4] / sc0.propellant_masses()[tank]
     np.testing.assert_allclose(sc.pendulum_states()[:, 4], 0.5 * share * 0.5 * capacity[tank], rtol=1e-12)
     np.testing.assert_allclose(np.linalg.norm(sc.slosh_positions()[0], axis=1),
@@ -189,3 +189,29 @@ def test_the_rigid_twin_draws_for_any_count_of_pendulums_a_sloshing_spacecraft_o
         message = rf"drawn_pendulums: must be the spacecraft's 4 pendulums.*\(got {count}\)"
         with pytest.raises(ValueError, match=message):
             Randomizer(model.task.randomization, model.spacecraft_config, model.ip, model.p0, model.x0, count)
+
+
+def test_an_inertia_range_is_refused_when_a_corner_breaks_the_triangle_inequality() -> None:
+    """Pointing-v0's hub, principal moments 899, 1098, 1202 kg m^2: scales up to 1.3 over 0.8
+    keep every corner a physical body; 1.4 over 0.8 makes the corner (1.4, 0.8, 0.8) 720 + 880
+    < 1680 kg m^2, whose middle moment alone would still pass (2 x 880 > 1680)."""
+    PointingEnv(randomization={**NO_RANDOMIZATION, "inertia_scale": [0.8, 1.3]})
+    with pytest.raises(ValueError, match=r"task.randomization.inertia_scale: \[0.8, 1.4\] breaks the triangle "
+                                         r"inequality of the hub's principal moments \(scales \[1.4, 0.8, 0.8\]"):
+        PointingEnv(randomization={**NO_RANDOMIZATION, "inertia_scale": [0.8, 1.4]})
+
+
+def test_a_fill_drawn_alone_sets_the_tanks_and_their_slosh_masses() -> None:
+    """A quarter-full draw, no slosh-mass scale: every slosh mass keeps its share of its tank."""
+    env = PointingEnv(randomization={**NO_RANDOMIZATION, "fill_fraction": [0.25, 0.25]})
+    sc0, sc = PointingEnv(randomization=NO_RANDOMIZATION).spacecraft, env.spacecraft
+    env.reset(seed=0)
+    capacity = np.array([t.capacity for t in sc.config.tanks])
+    np.testing.assert_allclose(sc.propellant_masses(), 0.25 * capacity, rtol=1e-12)
+    np.testing.assert_allclose(sc.pendulum_states()[:, 4] / sc0.pendulum_states()[:, 4],
+                               (0.25 * capacity / sc0.propellant_masses())[_tank_of(sc)], rtol=1e-12)
+
+
+def _tank_of(sc) -> list[int]:
+    """Each pendulum's tank index."""
+    return [next(i for i, t in enumerate(sc.config.tanks) if t.name == p.tank) for p in sc.config.pendulums]
