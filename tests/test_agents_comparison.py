@@ -35,16 +35,17 @@ def test_the_ratio_is_of_the_means_not_the_mean_of_per_episode_ratios() -> None:
 def test_the_interval_is_the_normal_one_for_a_large_sample() -> None:
     """b = 1, a = 1 + N(0, 0.1^2) over 400 episodes: the ratio is mean(a), and the paired
     bootstrap 95 % interval is close to the normal one, mean(a) -+ 1.96 s / sqrt(n) (half-width
-    0.0091 here; measured 0.21 % wider below and 0.13 % narrower above, 0.4 % allowed: the 2.5
-    and 97.5 percentiles, not 2.55 and 97.45); a 50 % interval is
+    0.0091 here; measured 0.215 % wider below and 0.130 % narrower above with the seeded
+    resamples, 0.1 % allowed: the 2.5 and 97.5 percentiles, 2.55 and 97.45 would be 0.31 % and
+    0.36 % narrower); a 50 % interval is
     0.674 / 1.96 as wide (measured within 1 %, 5 % allowed)."""
     rng = np.random.default_rng(7)
     a = 1.0 + rng.normal(0.0, 0.1, 400)
     r = paired_ratio(a, np.ones(400))
     half = 1.959964 * a.std(ddof=1) / np.sqrt(a.size)
     assert r.ratio == pytest.approx(a.mean(), rel=1e-15) and r.n == 400
-    assert r.ratio - r.low == pytest.approx(half, rel=0.004)
-    assert r.high - r.ratio == pytest.approx(half, rel=0.004)
+    assert (r.ratio - r.low) / half == pytest.approx(1.00215, abs=1e-3)
+    assert (r.high - r.ratio) / half == pytest.approx(0.99870, abs=1e-3)
     narrow = paired_ratio(a, np.ones(400), confidence=0.5)
     assert narrow.high - narrow.low == pytest.approx((r.high - r.low) * 0.674490 / 1.959964, rel=0.05)
     assert paired_ratio(a, np.ones(400), seed=1) != r  # another seed, other resamples
