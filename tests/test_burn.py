@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
+from slosh_gym.dynamics.layout import G0
 from slosh_gym.dynamics.tank_models import TANK_MODEL_NAMES
 from slosh_gym.spacecraft import Spacecraft
-from tests.helpers import MDOT, QUANTITIES, F, burn_case, relative_drift
+from tests.helpers import ISP, MDOT, QUANTITIES, F, burn_case, relative_drift
 
 
 @pytest.mark.parametrize("depletion", ["fully_coupled", "update_only"])
@@ -109,3 +112,27 @@ def test_damped_slosh_masses_burn_to_empty_without_going_stiff() -> None:
     assert sc.propellant_masses()[0] == 0.0
     assert np.all(np.isfinite(sc.x))
     assert np.linalg.norm(sc.omega_BN_B) < 5.0
+
+
+@pytest.mark.parametrize("dt", [0.05, 0.01])
+def test_the_velocity_at_burnout_is_the_rocket_equations(dt: float) -> None:
+    """A rigid hub with its tank and its thruster at the CoM, at rest: the burn to empty gives
+    exactly Tsiolkovsky's dv = Isp g0 ln(m0 / (m0 - m_prop)) along the thrust (18.3189 m/s;
+    3e-15 and 3e-14 relative measured, 1e-12 allowed). Burnout falls at 367.75 steps of 0.05 s
+    and 1838.8 of 0.01 s: a last step at full thrust would add (1 - f) F dt / m_dry, 7e-4 and
+    1e-4 relative; at its scaled throttle it delivers exactly the impulse of what was left."""
+    cfg = burn_case("constant_volume", "update_only")
+    cfg["pendulums"] = []
+    cfg["tanks"] = [dict(cfg["tanks"][0], r_TB_B=[0.0, 0.0, 0.0])]
+    cfg["hub"]["r_BcB_B"] = [0.0, 0.0, 0.0]
+    cfg["initial_state"]["omega_BN_B"] = [0.0, 0.0, 0.0]
+    cfg["initial_state"]["v_BN_N"] = [0.0, 0.0, 0.0]
+    cfg["thrusters"][0]["r_ThB_B"] = [0.0, 0.0, 0.0]
+    sc = Spacecraft(cfg)
+    m0, m_prop = sc.mass_properties()["mass"], sc.propellant_masses()[0]
+    assert (m_prop / MDOT / dt) % 1 > 0.1  # burnout inside a step
+    sc.step(dt, int(m_prop / MDOT / dt) + 3, throttle=[1.0])
+    assert sc.propellant_masses()[0] == 0.0
+    dv = ISP * G0 * math.log(m0 / (m0 - m_prop))
+    np.testing.assert_allclose(sc.v_BN_N, [0.0, 0.0, dv], rtol=1e-12, atol=1e-15)
+    np.testing.assert_array_equal(sc.omega_BN_B, 0.0)
