@@ -10,21 +10,21 @@ numba (``SCOPES[...].jit``): the source-hash cache guard (``slosh_gym.dynamics._
 drops every kernel's cache when any file of ``slosh_gym/envs`` or the core changes, so a mutant of
 ``envs/observation.py`` would recompile all kernels (minutes). Hence:
 
-- ``"cached"``: the module has no compiled code that another file inlines (no compiled code at
-  all, or compiled functions called only from Python, as in ``allocation``). The runs use a
-  session cache folder (``NUMBA_CACHE_DIR``, which makes the guard step aside) warmed by the
-  unmutated run; numba itself recompiles a mutated file's own functions (its cache is keyed on
-  the file's time stamp), every other file's code is loaded from the cache.
-- ``"off"``: compiled code inlined across files (the dynamics), where numba's cache cannot see
-  the change: ``NUMBA_DISABLE_JIT=1`` runs the same functions as plain Python, so each mutant is
-  tested on its own source. Same arithmetic (IEEE doubles); only the covering tests that pass
-  unmutated that way are listed (the unmutated run is checked first).
-- ``"fresh"``: compiled code that needs numba (records in ``envs/kernels.py``): an empty cache
-  folder per mutant, so every mutant recompiles the kernels (about a minute each).
+- ``"cached"``: the module has no compiled code (stats, run_files, observation, randomization).
+  The runs use one cache folder (``NUMBA_CACHE_DIR``, which makes the guard step aside) warmed
+  by the unmutated run; every mutant loads the kernels from it.
+- ``"off"``: compiled code (the allocator's simplex, the dynamics, which inline each other so
+  that numba's cache could serve a stale copy of a mutated file): ``NUMBA_DISABLE_JIT=1`` runs
+  the same functions as plain Python, so each mutant is tested on its own source, in the same
+  IEEE double arithmetic. Only covering tests that pass that way are listed (the unmutated run
+  is checked first).
+- ``"fresh"``: compiled code that needs numba (record arrays in ``envs/kernels.py``): an empty
+  cache folder for every run, the unmutated one included, so every mutant recompiles the
+  kernels (a minute or more each) and the timeout allows for it.
 
-The mutants are made in a copy of the working tree (``benchmarks/.mutation/tree``, refreshed from
-the tracked and unignored files at every run), never in the checkout itself: an interrupted run
-leaves no mutant behind, and the checkout can be tested while a run goes on.
+The mutants are made in a copy of the working tree (``benchmarks/.mutation/tree``, or
+``tree-<revision>`` with ``--revision``), refreshed at every run, never in the checkout itself:
+an interrupted run leaves no mutant behind, and the checkout can be tested while a run goes on.
 
 Results are kept in ``benchmarks/.mutation/<module>.sqlite`` (cosmic-ray's session format; a
 rerun resumes, ``--retest`` runs the survivors again after tests were added, ``--fresh`` starts
@@ -99,7 +99,14 @@ SCOPES: dict[str, Scope] = {
     "tank_models": Scope("slosh_gym/dynamics/tank_models.py", ("tests/test_tank_models.py",), "off"),
     "spring_mass": Scope("slosh_gym/dynamics/spring_mass.py", ("tests/test_spring_mass.py",), "off"),
     "reaction_wheel": Scope("slosh_gym/dynamics/reaction_wheel.py", ("tests/test_reaction_wheels.py",), "off"),
-    "thruster": Scope("slosh_gym/dynamics/thruster.py", ("tests/test_validation_without_basilisk.py",), "off"),
+    "thruster": Scope("slosh_gym/dynamics/thruster.py",
+                      ("tests/test_validation_without_basilisk.py",
+                       "tests/test_burn.py::test_thrust_accelerates_the_centre_of_mass_by_f_over_m",
+                       "tests/test_burn.py::test_the_velocity_at_burnout_is_the_rocket_equations",
+                       "tests/test_burn.py::test_fully_coupled_and_update_only_differ_by_the_depletion_terms",
+                       "tests/test_burn.py::test_the_nozzles_jet_damping_is_mdot_area_over_4_pi_across_and_2_pi_along_the_thrust",
+                       "tests/test_allocation.py::test_the_allocators_propellant_cost_is_what_the_dynamics_burn"),
+                      "off"),
     "pendulum": Scope("slosh_gym/dynamics/pendulum.py",
                       ("tests/test_direct_solve.py", "tests/test_validation_without_basilisk.py"), "off"),
     "equations": Scope("slosh_gym/dynamics/equations.py",
@@ -210,6 +217,21 @@ def is_equivalent(item: WorkItem, result: WorkResult, entries: Iterable[dict]) -
     return None
 
 
+def _test(scope: Scope, mutations: tuple, timeout: float) -> WorkResult:
+    """Apply ``mutations`` (none: the unmutated run), run the scope's tests, undo them; with
+    numba ``"fresh"`` in an empty cache folder of its own."""
+    if scope.jit != "fresh":
+        return mutate_and_test(mutations, test_command(scope), timeout)
+    shared = os.environ["NUMBA_CACHE_DIR"]
+    own = tempfile.mkdtemp(prefix="numba-", dir=STATE)
+    os.environ["NUMBA_CACHE_DIR"] = own
+    try:
+        return mutate_and_test(mutations, test_command(scope), timeout)
+    finally:
+        os.environ["NUMBA_CACHE_DIR"] = shared
+        shutil.rmtree(own, ignore_errors=True)
+
+
 def run_scope(name: str, scope: Scope, max_mutants: int | None, retest: bool, fresh: bool, seed: int,
               revision: str | None) -> None:
     """Run the scope's pending mutants (a deterministic sample of ``max_mutants`` of them if given)
@@ -234,20 +256,15 @@ def run_scope(name: str, scope: Scope, max_mutants: int | None, retest: bool, fr
     if not todo:
         return
     start = time.perf_counter()
-    baseline = mutate_and_test((), test_command(scope), timeout=3600)
+    baseline = _test(scope, (), timeout=3600)
     elapsed = time.perf_counter() - start
     if baseline.test_outcome != TestOutcome.SURVIVED:
         sys.exit(f"{name}: the unmutated tests fail (numba: {scope.jit}):\n{baseline.output}")
     timeout = TIMEOUT_FACTOR * elapsed + 30.0
     print(f"  unmutated run {elapsed:.0f} s; timeout per mutant {timeout:.0f} s", flush=True)
     for n, item in enumerate(todo, 1):
-        if scope.jit == "fresh":
-            per_mutant = Path(tempfile.mkdtemp(prefix="numba-", dir=STATE))
-            os.environ["NUMBA_CACHE_DIR"] = str(per_mutant)
         here = tuple(evolve(m, module_path=Path(scope.module)) for m in item.mutations)  # in this tree
-        result = mutate_and_test(here, test_command(scope), timeout)
-        if scope.jit == "fresh":
-            shutil.rmtree(per_mutant, ignore_errors=True)
+        result = _test(scope, here, timeout)
         db.set_result(item.job_id, result)
         m = item.mutations[0]
         print(f"  [{n}/{len(todo)}] {scope.module}:{m.start_pos[0]} {m.operator_name}: "

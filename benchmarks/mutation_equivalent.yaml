@@ -2,6 +2,15 @@
 # A survivor matches an entry by its operator and its changed source line before and after
 # (stripped; several lines joined by " / "). Every entry says why no test can catch it.
 allocation:
+  - operator: core/ReplaceBinaryOperator_Sub_Div
+    original: "x = x + alpha * (z - x)"
+    mutated: "x = x + alpha * (z / x)"
+    reason: >-
+      nnls's inner step only decides which variables leave the passive set: its x is replaced by
+      the next least-squares solution z as soon as that is positive, a variable dropped wrongly
+      is added back by the outer loop, and the outer loop stops only at the KKT point. The result
+      is the same minimiser (scipy's to 1e-9 on 300 wide and tall problems in
+      tests/test_allocation.py) unless the 100-iteration cap is reached first.
   - operator: core/NumberReplacer
     original: "step, leave, leave_at = hi[enter] - lo[enter], -1, 0.0  # a bound flip unless a basic variable blocks"
     mutated: "step, leave, leave_at = hi[enter] - lo[enter], -1, -1.0  # a bound flip unless a basic variable blocks"

@@ -10,6 +10,7 @@ import pytest
 from slosh_gym.dynamics.layout import G0
 from slosh_gym.dynamics.tank_models import TANK_MODEL_NAMES
 from slosh_gym.spacecraft import Spacecraft
+from slosh_gym.validation.origin import split_ours
 from tests.helpers import ISP, MDOT, QUANTITIES, F, burn_case, relative_drift
 
 
@@ -136,3 +137,37 @@ def test_the_velocity_at_burnout_is_the_rocket_equations(dt: float) -> None:
     dv = ISP * G0 * math.log(m0 / (m0 - m_prop))
     np.testing.assert_allclose(sc.v_BN_N, [0.0, 0.0, dv], rtol=1e-12, atol=1e-15)
     np.testing.assert_array_equal(sc.omega_BN_B, 0.0)
+
+
+def _nozzle_case(area: float, omega: list[float]) -> dict:
+    """A rigid hub with principal axes along B, its tank and thruster at the CoM, spinning; fully coupled."""
+    cfg = burn_case("constant_volume", "fully_coupled")
+    cfg["pendulums"] = []
+    cfg["tanks"] = [dict(cfg["tanks"][0], r_TB_B=[0.0, 0.0, 0.0])]
+    cfg["hub"]["r_BcB_B"] = [0.0, 0.0, 0.0]
+    cfg["hub"]["I_hub_Bc"] = [[500, 0, 0], [0, 450, 0], [0, 0, 380]]
+    cfg["initial_state"]["omega_BN_B"] = omega
+    cfg["thrusters"][0]["r_ThB_B"] = [0.0, 0.0, 0.0]
+    cfg["thrusters"][0]["nozzle_area"] = area
+    return cfg
+
+
+@pytest.mark.parametrize(("axis", "factor"), [(0, 4.0), (2, 2.0)])
+def test_the_nozzles_jet_damping_is_mdot_area_over_4_pi_across_and_2_pi_along_the_thrust(axis: int,
+                                                                                        factor: float) -> None:
+    """With the nozzle at the CoM only the nozzle integral of the jet damping (Eq. 52) is left:
+    the exhaust's flow mdot A / (4 pi) (I + tHat tHat^T) takes a torque -mdot A / (4 pi) omega
+    across the thrust axis and twice that along it. The spin rate's derivative with a 0.02 m^2
+    nozzle minus that with none is that torque over the moment of inertia (2e-16 measured)."""
+    omega = [0.0, 0.0, 0.0]
+    omega[axis] = 0.05
+    rates = []
+    for area in (0.02, 0.0):
+        sc = Spacecraft(_nozzle_case(area, omega))
+        sc.set_inputs(throttle=np.array([1.0]))
+        rates.append(split_ours(sc, sc.derivatives())["omegaDot_BN_B"])
+    inertia = sc.mass_properties()["I_sc_C"][axis, axis]
+    expected = np.zeros(3)
+    expected[axis] = -MDOT * 0.02 / (factor * math.pi) * 0.05 / inertia
+    np.testing.assert_allclose(rates[0] - rates[1], expected, rtol=1e-12, atol=1e-22)
+    assert expected[axis] < -5e-8
