@@ -103,6 +103,7 @@ SCOPES: dict[str, Scope] = {
                       ("tests/test_validation_without_basilisk.py",
                        "tests/test_burn.py::test_thrust_accelerates_the_centre_of_mass_by_f_over_m",
                        "tests/test_burn.py::test_the_velocity_at_burnout_is_the_rocket_equations",
+                       "tests/test_burn.py::test_a_thruster_adds_no_state_and_no_scratch_only_its_throttle",
                        "tests/test_burn.py::test_fully_coupled_and_update_only_differ_by_the_depletion_terms",
                        "tests/test_burn.py::test_the_nozzles_jet_damping_is_mdot_area_over_4_pi_across_and_2_pi_along_the_thrust",
                        "tests/test_allocation.py::test_the_allocators_propellant_cost_is_what_the_dynamics_burn"),

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from slosh_gym.dynamics import layout as L
 from slosh_gym.dynamics.layout import G0
 from slosh_gym.dynamics.tank_models import TANK_MODEL_NAMES
 from slosh_gym.spacecraft import Spacecraft
@@ -171,3 +172,14 @@ def test_the_nozzles_jet_damping_is_mdot_area_over_4_pi_across_and_2_pi_along_th
     expected[axis] = -MDOT * 0.02 / (factor * math.pi) * 0.05 / inertia
     np.testing.assert_allclose(rates[0] - rates[1], expected, rtol=1e-12, atol=1e-22)
     assert expected[axis] < -5e-8
+
+
+def test_a_thruster_adds_no_state_and_no_scratch_only_its_throttle() -> None:
+    """A thruster is a stateless effector (slosh_gym.dynamics.thruster): with the burn case's
+    thruster the state vector and the equations' scratch are as long as without it, the inputs
+    one longer."""
+    without = burn_case("constant_volume", "update_only")
+    without["thrusters"] = []
+    bare, fitted = Spacecraft(without), Spacecraft(burn_case("constant_volume", "update_only"))
+    assert fitted.x.size == bare.x.size and fitted.ip[L.IP_W_SIZE] == bare.ip[L.IP_W_SIZE]
+    assert fitted.u.size == bare.u.size + 1
