@@ -23,7 +23,15 @@ pytest.importorskip("stable_baselines3")
 from agents.callbacks import save_model_set  # noqa: E402
 from agents.policies import load_model, load_stats  # noqa: E402
 from agents.run_config import load_run_config  # noqa: E402
-from agents.run_files import read_csv, write_pair, write_set, write_text  # noqa: E402
+from agents.run_files import (  # noqa: E402
+    check_evaluation_folder,
+    check_output_folder,
+    read_csv,
+    read_json,
+    write_pair,
+    write_set,
+    write_text,
+)
 from agents.train import REPO, train  # noqa: E402
 from slosh_gym.resources import read_config  # noqa: E402
 
@@ -324,3 +332,41 @@ def test_checkpoint_freq_zero_writes_only_the_final_checkpoint(tmp_path: Path) -
     assert sorted(p.name for p in (out / "checkpoints").iterdir()) == ["ppo_512_steps.zip",
                                                                      "ppo_vecnormalize_512_steps.pkl"]
     assert not (out / "evaluations.csv").exists()
+
+
+def _folder_with(tmp_path: Path, n: int) -> Path:
+    out = tmp_path / f"with_{n}"
+    out.mkdir()
+    for k in range(n):
+        (out / f"f{k}.txt").write_text("x")
+    return out
+
+
+@pytest.mark.parametrize("check", [lambda out: check_output_folder(out, False, False),
+                                   lambda out: check_evaluation_folder(out, False)])
+def test_a_non_empty_folder_is_named_with_its_first_six_entries(tmp_path: Path, check) -> None:
+    with pytest.raises(ValueError, match=r"is not empty \(f0.txt, f1.txt, f2.txt, f3.txt, f4.txt, f5.txt\);"):
+        check(_folder_with(tmp_path, 6))
+    with pytest.raises(ValueError, match=r"is not empty \(f0.txt, f1.txt, f2.txt, f3.txt, f4.txt, f5.txt, \.\.\.\);"):
+        check(_folder_with(tmp_path, 7))
+
+
+def test_an_evaluation_folder_is_checked_before_anything_runs(tmp_path: Path) -> None:
+    assert check_evaluation_folder(tmp_path / "new", False) == []  # made later
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(ValueError, match=r"--output: '[^']*file' is a file, not a folder$"):
+        check_evaluation_folder(tmp_path / "file", False)
+    with pytest.raises(ValueError, match=r"'[^']*file' is a file, not a folder \(in '[^']*file/sub'\)"):
+        check_evaluation_folder(tmp_path / "file" / "sub", False)
+    earlier = tmp_path / "earlier"
+    earlier.mkdir()
+    (earlier / "summary.json").write_text("{}")
+    (earlier / "notes.txt").write_text("mine")
+    assert check_evaluation_folder(earlier, True) == [earlier / "summary.json"]  # only evaluate's own files
+
+
+def test_a_record_that_is_not_an_object_names_what_is_missing(tmp_path: Path) -> None:
+    record = tmp_path / "record.json"
+    record.write_text('["seeds"]')
+    with pytest.raises(ValueError, match=r"expected a JSON object with \['seeds'\]; missing \['seeds'\]"):
+        read_json(record, ("seeds",))
