@@ -24,6 +24,7 @@ from agents.callbacks import save_model_set  # noqa: E402
 from agents.policies import load_model, load_stats  # noqa: E402
 from agents.run_config import load_run_config  # noqa: E402
 from agents.run_files import (  # noqa: E402
+    _exchange,
     check_evaluation_folder,
     check_output_folder,
     read_csv,
@@ -370,3 +371,15 @@ def test_a_record_that_is_not_an_object_names_what_is_missing(tmp_path: Path) ->
     record.write_text('["seeds"]')
     with pytest.raises(ValueError, match=r"expected a JSON object with \['seeds'\]; missing \['seeds'\]"):
         read_json(record, ("seeds",))
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="renameat2 is Linux's")
+def test_on_linux_two_folders_are_swapped_in_one_step(tmp_path: Path) -> None:
+    """write_set's atomic replacement: renameat2 RENAME_EXCHANGE swaps the old and the new folder."""
+    old, new = tmp_path / "old", tmp_path / "new"
+    old.mkdir()
+    new.mkdir()
+    (old / "a").write_text("old")
+    (new / "b").write_text("new")
+    assert _exchange(old, new)
+    assert sorted(p.name for p in old.iterdir()) == ["b"] and sorted(p.name for p in new.iterdir()) == ["a"]
