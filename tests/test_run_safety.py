@@ -374,9 +374,11 @@ def test_a_record_that_is_not_an_object_names_what_is_missing(tmp_path: Path) ->
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="renameat2 is Linux's")
-def test_on_linux_two_folders_are_swapped_in_one_step(tmp_path: Path) -> None:
-    """write_set's atomic replacement: renameat2 RENAME_EXCHANGE swaps the old and the new folder."""
-    old, new = tmp_path / "old", tmp_path / "new"
+def test_on_linux_two_folders_are_swapped_in_one_step(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """write_set's atomic replacement: renameat2 RENAME_EXCHANGE swaps the old and the new folder,
+    also given relative to the working folder (an --output like 'runs/x')."""
+    monkeypatch.chdir(tmp_path)
+    old, new = Path("old"), Path("new")
     old.mkdir()
     new.mkdir()
     (old / "a").write_text("old")
