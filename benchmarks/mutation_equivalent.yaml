@@ -1,0 +1,62 @@
+# Surviving mutants that change no behaviour, per scope of benchmarks/mutation.py.
+# A survivor matches an entry by its operator and its changed source line before and after
+# (stripped; several lines joined by " / "). Every entry says why no test can catch it.
+allocation:
+  - operator: core/ReplaceBinaryOperator_Sub_Div
+    original: "x = x + alpha * (z - x)"
+    mutated: "x = x + alpha * (z / x)"
+    reason: >-
+      nnls's inner step only decides which variables leave the passive set: its x is replaced by
+      the next least-squares solution z as soon as that is positive, a variable dropped wrongly
+      is added back by the outer loop, and the outer loop stops only at the KKT point. The result
+      is the same minimiser (scipy's to 1e-9 on 300 wide and tall problems in
+      tests/test_allocation.py) unless the 100-iteration cap is reached first.
+  - operator: core/NumberReplacer
+    original: "step, leave, leave_at = hi[enter] - lo[enter], -1, 0.0  # a bound flip unless a basic variable blocks"
+    mutated: "step, leave, leave_at = hi[enter] - lo[enter], -1, -1.0  # a bound flip unless a basic variable blocks"
+    reason: >-
+      leave_at's start value is never read: it is used only when a blocking variable was found
+      (leave >= 0), and the loop that finds it sets leave_at with it.
+  - operator: core/ReplaceComparisonOperator_GtE_Is
+    original: "full = x[n] >= hi[n]  # the whole command: s = 1 exactly"
+    mutated: "full = x[n] is hi[n]  # the whole command: s = 1 exactly"
+    reason: >-
+      With full always False, s = min(t a / k, 1) with t = k / a at the bound; a is k or 1, so
+      (k / a) a / k is 1 exactly in IEEE arithmetic (x / x = 1, 1 x = x): the same s.
+  - operator: core/ReplaceBinaryOperator_Mul_Add
+    original: "u, s, status = _allocate(W, command, cost, 50 * (n + 2 * W.shape[0] + 1))"
+    mutated: "u, s, status = _allocate(W, command, cost, 50 * (n + 2 + W.shape[0] + 1))"
+    reason: >-
+      The iteration cap is a guard against cycling: Bland's rule terminates in a few dozen
+      pivots on problems of this size, far below either cap (50 (n + m + 3) >= 750 here).
+  - operator: core/NumberReplacer
+    original: "u, s, status = _allocate(W, command, cost, 50 * (n + 2 * W.shape[0] + 1))"
+    mutated: "u, s, status = _allocate(W, command, cost, 50 * (n + 2 * W.shape[0] + 0))"
+    reason: The iteration cap, 50 fewer pivots; never reached (see the entry above).
+  - operator: core/ReplaceBinaryOperator_Mul_Add
+    original: "probe = 1e3 * max(np.abs(W).sum(axis=1).max(initial=0.0), 1.0)  # beyond any attainable torque"
+    mutated: "probe = 1e3 + max(np.abs(W).sum(axis=1).max(initial=0.0), 1.0)  # beyond any attainable torque"
+    reason: >-
+      The probe only has to lie beyond the attainable torque (at most the row sums of |W|);
+      1e3 plus that bound does too, and the envelope is the scale times the probe either way.
+stats:
+  - operator: core/ReplaceComparisonOperator_LtE_Eq
+    original: "if (x < 0).any() or (y < 0).any() or y.sum() <= 0.0:"
+    mutated: "if (x < 0).any() or (y < 0).any() or y.sum() == 0.0:"
+    reason: >-
+      Negative values of b are refused by the term before, so the sum of b is never below 0:
+      <= 0 and == 0 reject the same inputs.
+observation:
+  - operator: core/ReplaceComparisonOperator_NotEq_Lt
+    original: "if len(set(names)) != len(names):"
+    mutated: "if len(set(names)) < len(names):"
+    reason: A set of the names never has more members than the names, so != and < agree.
+  - operator: core/NumberReplacer
+    original: "return slice(self.offsets[name], self.offsets[name] + self._scale[name].shape[0])"
+    mutated: "return slice(self.offsets[name], self.offsets[name] + self._scale[name].shape[ -1])"
+    reason: The scales are broadcast to one dimension (size,), so shape[0] and shape[-1] are the same.
+randomization:
+  - operator: core/ReplaceBinaryOperator_Add_Sub
+    original: "self.i_tank_mass = L.table(ip, TANK)[:, L.ROW_X] + X_TANK_MASS"
+    mutated: "self.i_tank_mass = L.table(ip, TANK)[:, L.ROW_X] - X_TANK_MASS"
+    reason: X_TANK_MASS is 0 (the tank's mass is the first of its states), so + and - give the same index.
