@@ -34,7 +34,8 @@ from slosh_gym.envs import kernels as K
 
 # the metrics a task is judged on, headline first
 BURN_METRICS = ("delta_v_direction_error_deg", "rms_error_deg", "final_error_deg", "propellant_used_kg")
-STEERING_METRICS = ("manoeuvre_settling_time_s", "manoeuvre_residual_error_deg", "final_error_deg", "propellant_used_kg")
+STEERING_METRICS = ("manoeuvre_settling_time_s", "manoeuvre_residual_error_deg", "final_error_deg",
+                    "propellant_used_kg")
 HEADLINE_METRICS = {
     "SloshGym/Pointing-v0": ("settling_time_s", "rms_error_deg", "final_error_deg", "propellant_used_kg"),
     "SloshGym/Burn-v0": BURN_METRICS,

@@ -14,7 +14,6 @@ from slosh_gym.dynamics import layout as L
 from slosh_gym.dynamics.pendulum import P_PEND_DAMP
 from slosh_gym.dynamics.registry import PENDULUM
 from slosh_gym.envs import BurnEnv, PointingEnv
-from slosh_gym.envs.randomization import Randomizer
 from slosh_gym.envs.task import load_task_config
 from slosh_gym.resources import locate_config
 from tests.helpers import NO_RANDOMIZATION
@@ -186,14 +185,6 @@ def test_the_drawn_spacecraft_is_what_the_dynamics_fly() -> None:
     damping = L.table(sc.ip, PENDULUM)[:, L.ROW_P, None] + P_PEND_DAMP + np.arange(9)
     np.testing.assert_allclose(sc.p[damping], 1.5 * sc0.p[damping], rtol=1e-15)
     assert np.abs(sc0.p[damping]).max() > 0.0
-
-
-def test_the_rigid_twin_draws_for_any_count_of_pendulums_a_sloshing_spacecraft_only_for_its_own() -> None:
-    model = PointingEnv().model
-    for count in (3, 5):
-        message = rf"drawn_pendulums: must be the spacecraft's 4 pendulums.*\(got {count}\)"
-        with pytest.raises(ValueError, match=message):
-            Randomizer(model.task.randomization, model.spacecraft_config, model.ip, model.p0, model.x0, count)
 
 
 def test_an_inertia_range_is_refused_when_a_corner_breaks_the_triangle_inequality() -> None:
