@@ -164,12 +164,15 @@ class MRPFeedback(Policy):
         peak = np.abs(L).max(axis=1, keepdims=True)
         return L * np.minimum(1.0, limit / np.maximum(peak, 1e-12))
 
-    def act(self, obs: np.ndarray, env: Any) -> np.ndarray:
-        base = getattr(env, "unwrapped", env)
-        if self._env_key != id(base):
+    def batch(self, obs: np.ndarray, env: Any) -> tuple[np.ndarray, bool]:
+        """(obs as a batch, whether it was a single observation), after ``reset`` if ``env`` is
+        not the env the baseline last read."""
+        if self._env_key != id(getattr(env, "unwrapped", env)):
             self.reset(env)
-        single = obs.ndim == 1
-        o = np.atleast_2d(np.asarray(obs))
+        return np.atleast_2d(np.asarray(obs)), np.ndim(obs) == 1
+
+    def act(self, obs: np.ndarray, env: Any) -> np.ndarray:
+        o, single = self.batch(obs, env)
         n = o.shape[0]
         g = self.gains
         model = self._base.model

@@ -58,11 +58,7 @@ class NutationControl(MRPFeedback):
         self._on_rad, self._off_rad = np.radians(self.gains["anc_on_deg"]), np.radians(self.gains["anc_off_deg"])
 
     def act(self, obs: np.ndarray, env: Any) -> np.ndarray:
-        base = getattr(env, "unwrapped", env)
-        if self._env_key != id(base):
-            self.reset(env)
-        single = obs.ndim == 1
-        o = np.atleast_2d(np.asarray(obs))
+        o, single = self.batch(obs, env)
         if self._firing.shape[0] != o.shape[0]:
             self._firing = np.zeros(o.shape[0], dtype=bool)
         self._firing[self.episode_steps() == 0] = False  # a new episode starts outside the deadband's memory
