@@ -231,8 +231,8 @@ def test_sweep_trains_rllib_trials_on_the_cluster(cluster: str, tmp_path: Path) 
 
 def test_the_benchmark_trains_its_arms_by_sweep_on_the_cluster_and_resumes_without_retraining(
         cluster: str, tmp_path: Path) -> None:
-    from agents.benchmark import run_benchmark
-
+    """Through the command, in its own process (a driver connected from this test process would
+    outlive the cluster the fixture stops)."""
     sweep = {"base": "test_tiny", "parameters": {"algorithm": ["ppo", "sac"]}, "seeds": 1,
              "evaluation": {"episodes": 2}, "overrides": {
                  "total_timesteps": 1_024, "num_envs": 8, "eval": {"freq": 0}, "ppo": {"n_steps": 32, "batch_size": 64},
@@ -240,16 +240,19 @@ def test_the_benchmark_trains_its_arms_by_sweep_on_the_cluster_and_resumes_witho
     bench = {"name": "ray", "tasks": {"easy": {"sweep": str(write_yaml(tmp_path / "sweep.yaml", sweep)),
                                                "reference": "baseline:mrp_pd"}},
              "evaluation": {"episodes": 4, "seed": 60_000}, "bootstrap_reps": 100}
-    out = run_benchmark(bench, tmp_path / "bench", address=cluster)
+    path, out = write_yaml(tmp_path / "bench.yaml", bench), tmp_path / "bench"
+    done = run("slosh-gym", "benchmark", str(path), "--output", str(out), "--address", cluster, timeout=900)
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
     saved = json.loads((out / "benchmark.json").read_text())
     assert sorted(saved["scores"]) == ["algorithm=ppo", "algorithm=sac"]
     assert all(np.isfinite(v).all() and np.shape(v) == (1, 1) for v in saved["scores"].values())
     assert "| algorithm=sac | 1 (pilot) |" in (out / "benchmark.md").read_text()
     trained = {p: p.stat().st_mtime_ns for p in (out / "tasks" / "easy" / "trials").glob("*/final/model.zip")}
     assert len(trained) == 2
-    again = run_benchmark(bench, tmp_path / "bench", address=cluster)  # resumes the finished sweep
-    assert {p: p.stat().st_mtime_ns for p in (again / "tasks" / "easy" / "trials").glob("*/final/model.zip")} == trained
-    assert json.loads((again / "benchmark.json").read_text())["scores"] == saved["scores"]
+    again = run("slosh-gym", "benchmark", str(path), "--output", str(out), "--address", cluster, timeout=900)  # resumes
+    assert again.returncode == 0, again.stdout[-3000:] + again.stderr[-3000:]
+    assert {p: p.stat().st_mtime_ns for p in (out / "tasks" / "easy" / "trials").glob("*/final/model.zip")} == trained
+    assert json.loads((out / "benchmark.json").read_text())["scores"] == saved["scores"]
 
 
 def test_sweep_refuses_an_address_nothing_answers_before_starting(tmp_path: Path) -> None:
