@@ -442,12 +442,14 @@ def steering_error(t, ep, q_bn, d_n, obs):
 
 
 @inline
-def observe_spin(t, p, ip, x, u, q_bn, omega, obs):
+def observe_spin(t, p, ip, x, u, q_bn, omega, obs, w):
     """Nutation angle [rad] of b3 from the angular momentum about the system CoM; observes the
     transverse and spin rates and the flight computer's nutation estimate from the rates and the
-    nominal inertia, atan(I_t |omega_t| / (I_3 omega_3)) (exact for an axisymmetric rigid body)."""
-    em = np.empty(12)
-    energy_momentum(p, ip, x, u, np.empty(work_size(ip)), em)
+    nominal inertia, atan(I_t |omega_t| / (I_3 omega_3)) (exact for an axisymmetric rigid body);
+    ``w``: scratch of ``eval_work_size``, overwritten."""
+    n = work_size(ip)
+    em = w[n:n + 12]
+    energy_momentum(p, ip, x, u, w[:n], em)
     h_b = quat_rotate(quat_conj(q_bn), (em[5], em[6], em[7]))
     transverse = math.hypot(omega[0], omega[1])
     if t.o_transverse_rate >= 0:
@@ -554,7 +556,7 @@ def evaluate(p, ip, x, u, ep, a, tc, agent_thr, rest, obs, out, slosh, w):
     q_bn = mrp_to_quat(v.load3(x, X_SIGMA_BN))
     d_n, started = commanded_direction(t, ep)
     if t.target == SPIN_AXIS:
-        angle = observe_spin(t, p, ip, x, u, q_bn, omega, obs)
+        angle = observe_spin(t, p, ip, x, u, q_bn, omega, obs, w)  # before the flows fill w
     else:
         angle = steering_error(t, ep, q_bn, d_n, obs)
     if t.o_commanded_rate >= 0:
