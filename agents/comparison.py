@@ -29,6 +29,7 @@ from agents.rollout import make_batch, run_episodes
 from agents.stats import PairedRatio, paired_ratio
 from slosh_gym.dynamics import layout as L
 from slosh_gym.envs import kernels as K
+from slosh_gym.envs import records
 
 # the metrics a task is judged on, headline first. What a burn pays for is the delta-V lost to thrust
 # misalignment (``delta_v_loss``, the share of the delta-V gained that did not go along the commanded
@@ -123,8 +124,8 @@ def _episode_starts(env: Any) -> dict[str, np.ndarray]:
               "attitude": env.X[:, L.X_SIGMA_BN:L.X_OMEGA_BN_B + 3], "hub": env.P[:, :L.P_HUB_SIZE],
               "thrust": thrust, "propellant": propellant}
     # every episode value but the CoM velocities, which include the swinging slosh masses' share
-    starts.update({name: env.EP[name].reshape(env.num_envs, -1) for name in K.EPISODE_FIELDS
-                   if name not in K.SLOSH_DEPENDENT_EPISODE_FIELDS})
+    starts.update({name: env.EP[name].reshape(env.num_envs, -1) for name in records.EPISODE_FIELDS
+                   if name not in records.SLOSH_DEPENDENT_EPISODE_FIELDS})
     return starts
 
 

@@ -22,7 +22,7 @@ solve with the result scaled down, as before, reached only the single thrusters'
 
 ``torque_envelope`` reports the attainable torque per axis and sense. The classical baselines
 (``agents.baselines``) allocate their torque commands with ``allocate``, and the environments'
-``rcs_torque`` action mode with the same compiled solver (``slosh_gym.envs.kernels.allocate_rcs``);
+``rcs_torque`` action mode with the same compiled solver (``slosh_gym.envs.actuation.allocate_rcs``);
 their momentum desaturation (``slosh_gym.envs.desaturation``) builds its couples with ``nnls``.
 """
 

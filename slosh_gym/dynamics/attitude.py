@@ -1,7 +1,15 @@
-"""Modified Rodrigues parameters (MRP): kinematics, DCM and shadow-set switching."""
+"""Attitude maths: modified Rodrigues parameters (MRP: kinematics, DCM, shadow-set switching) and
+unit quaternions.
+
+Quaternions are (q0, q1, q2, q3), scalar first, Hamilton product; q_BN is the rotation that
+takes N onto B, so v_B = rotate(conj(q_BN), v_N) and q_BR = conj(q_RN) * q_BN.
+"""
 
 from __future__ import annotations
 
+import math
+
+from slosh_gym.dynamics import vec3 as v
 from slosh_gym.dynamics.jit import inline as jit
 
 
@@ -65,3 +73,63 @@ def mrp_shadow_if_needed(x, i):
         x[i] *= f
         x[i + 1] *= f
         x[i + 2] *= f
+
+
+# ---- unit quaternions ----------------------------------------------------------------------
+
+
+@jit
+def load4(a, i):
+    return a[i], a[i + 1], a[i + 2], a[i + 3]
+
+
+@jit
+def quat_conj(q):
+    return q[0], -q[1], -q[2], -q[3]
+
+
+@jit
+def quat_mul(a, b):
+    """Hamilton product a * b."""
+    return (
+        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
+    )
+
+
+@jit
+def quat_rotate(q, r):
+    """The vector r rotated by the unit quaternion q (active rotation)."""
+    w = (q[1], q[2], q[3])
+    t = v.scale(2.0, v.cross(w, r))
+    return v.add(r, v.add(v.scale(q[0], t), v.cross(w, t)))
+
+
+@jit
+def mrp_to_quat(s):
+    s2 = v.dot(s, s)
+    k = 2.0 / (1.0 + s2)
+    return (1.0 - s2) / (1.0 + s2), k * s[0], k * s[1], k * s[2]
+
+
+@jit
+def quat_to_mrp(q):
+    """MRP of the short rotation (|sigma| <= 1): the quaternion is taken with q0 >= 0."""
+    sign = 1.0 if q[0] >= 0.0 else -1.0
+    k = sign / (1.0 + sign * q[0])
+    return k * q[1], k * q[2], k * q[3]
+
+
+@jit
+def angle_between(a, b):
+    """Angle between two vectors [rad] (0 when either is zero)."""
+    return math.atan2(math.sqrt(v.norm2(v.cross(a, b))), v.dot(a, b))
+
+
+@jit
+def rotate_about(k, angle, d):
+    """d rotated by angle [rad] about the unit vector k (Rodrigues)."""
+    c, s = math.cos(angle), math.sin(angle)
+    return v.add(v.add(v.scale(c, d), v.scale(s, v.cross(k, d))), v.scale((1.0 - c) * v.dot(k, d), k))

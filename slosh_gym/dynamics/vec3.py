@@ -194,3 +194,9 @@ def store3(a, i, v):
     a[i] = v[0]
     a[i + 1] = v[1]
     a[i + 2] = v[2]
+
+
+@jit
+def clip(value, lo, hi):
+    """value clamped to [lo, hi]."""
+    return min(max(value, lo), hi)

@@ -1,6 +1,6 @@
 """Action layouts: each action mode declares its action once, as a table of entries.
 
-An entry has a name (one of ``kernels.ACTUATIONS``), a size, the physical command of each
+An entry has a name (one of ``records.ACTUATIONS``), a size, the physical command of each
 component, ``command = scale * (clip(a, floor, 1) + shift)`` in ``unit``, and the inputs of u
 it drives, offsets the layout gives (``layout.u_of``), never arithmetic on the registry's order.
 The table gives the action space (every component in [-1, 1], the kernels' clip), each
@@ -16,7 +16,7 @@ compiled kernels map the action with, and access by name::
 episode's). An ``allocated`` entry is a body torque the env allocates to the thrusters whose
 throttles it lists (``rcs_torque``). The modes name their entries in ``task.ACTION_MODES``: a new
 action mode is its row there; a new kind of entry is its builder in ``ENTRIES``, its name in
-``kernels.ACTUATIONS`` and its mapping in ``kernels.apply_action``.
+``records.ACTUATIONS`` and its mapping in ``actuation.apply_action``.
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ from slosh_gym.config import SpacecraftConfig
 from slosh_gym.dynamics import layout as L
 from slosh_gym.dynamics.equations import mass_properties
 from slosh_gym.dynamics.registry import REACTION_WHEEL, THRUSTER
-from slosh_gym.envs import kernels as K
+from slosh_gym.envs import records
 from slosh_gym.envs.entry_table import entry_offsets
 from slosh_gym.envs.task import ACTION_MODES, MAX_ACTION, MAX_RCS_THRUSTERS, MAX_WHEELS, TaskConfig
 
@@ -44,7 +44,7 @@ LOW, HIGH = -1.0, 1.0  # every component's bounds (the kernels clip the action t
 class Entry:
     """One row of an action table."""
 
-    name: str  # one of kernels.ACTUATIONS
+    name: str  # one of records.ACTUATIONS
     size: int
     scale: tuple[float, ...]  # per component: command = scale * (clip(a, floor, 1) + shift)
     unit: str  # of the command
@@ -144,7 +144,7 @@ class ActionLayout:
     """The action of a task: its entries in order, their offsets, the inputs they drive and its Box."""
 
     def __init__(self, entries: Sequence[Entry]) -> None:
-        self.names, self.offsets, self.size = entry_offsets("action", entries, K.ACTUATIONS, "actuations")
+        self.names, self.offsets, self.size = entry_offsets("action", entries, records.ACTUATIONS, "actuations")
         for e in entries:
             if len(e.scale) != e.size or (not e.allocated and len(e.inputs) != e.size):
                 raise ValueError(f"action: entry {e.name!r} needs a scale per component and, unless allocated, "
@@ -199,7 +199,7 @@ class ActionLayout:
     def write_constants(self, tc: np.ndarray) -> None:
         """Set the kernels' action constants: the offsets ``tc["a_<entry>"]`` (-1 for entries not in
         the action), the entries' sizes, the input each component drives and the agent's throttles."""
-        for name in K.ACTUATIONS:
+        for name in records.ACTUATIONS:
             tc[f"a_{name}"] = self.offsets.get(name, -1)
         tc["n_thr_action"] = self._by_name["throttles"].size if "throttles" in self.names else 0
         tc["n_wheels"] = self._by_name["wheel_torques"].size if "wheel_torques" in self.names else 0

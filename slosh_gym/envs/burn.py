@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import replace
 
-from slosh_gym.envs import kernels
+from slosh_gym.envs import records
 from slosh_gym.envs.core import DIAGNOSTICS, SloshEnv, TaskModel, TaskSpec
 from slosh_gym.envs.observation import (
     Entry,
@@ -33,7 +33,7 @@ def observation(m: TaskModel) -> Sequence[Entry]:
     )
 
 
-SPEC = TaskSpec(env_id="SloshGym/Burn-v0", default_task="burn", target=kernels.THRUST_AXIS, burn=True,
+SPEC = TaskSpec(env_id="SloshGym/Burn-v0", default_task="burn", target=records.THRUST_AXIS, burn=True,
                 observation=observation,
                 diagnostics=(*DIAGNOSTICS, "delta_v_achieved", "delta_v_direction_error_deg", "delta_v_loss"))
 

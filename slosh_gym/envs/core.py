@@ -22,10 +22,11 @@ import numpy as np
 
 from slosh_gym.allocation import propellant_rates, rcs_force_matrix
 from slosh_gym.config import SpacecraftConfig
+from slosh_gym.dynamics import attitude, pendulum, tank, thruster
 from slosh_gym.dynamics import layout as L
-from slosh_gym.dynamics import pendulum, tank, thruster
 from slosh_gym.dynamics.registry import PENDULUM, TANK, THRUSTER
 from slosh_gym.envs import kernels as K
+from slosh_gym.envs import records
 from slosh_gym.envs.action import Vehicle, action_layout, agent_thrusters, throttle_mapping
 from slosh_gym.envs.desaturation import write_constants as write_desaturation
 from slosh_gym.envs.guards import action_array, require_reset, seed_value
@@ -46,9 +47,9 @@ DEG = math.pi / 180.0
 RPM = 2.0 * math.pi / 60.0  # rad/s per rev/min
 SLOSH_KEY = "slosh_angles_deg"
 TERMINATION_KEY = "termination"
-TERMINATION_FIELD = K.OUTPUT_FIELDS.index("termination")
-REWARD_FIELD = K.OUTPUT_FIELDS.index("reward")
-# diagnostics (fields of kernels.OUTPUT) every task reports at each reset and step
+TERMINATION_FIELD = records.OUTPUT_FIELDS.index("termination")
+REWARD_FIELD = records.OUTPUT_FIELDS.index("reward")
+# diagnostics (fields of records.OUTPUT) every task reports at each reset and step
 DIAGNOSTICS = ("attitude_error_deg", "rate_deg_s", "propellant_used_kg")
 # diagnostics of a task with the momentum desaturation on
 DESATURATION_KEYS = ("desaturating", "desaturation_propellant_kg")
@@ -60,12 +61,12 @@ class TaskSpec:
 
     env_id: str
     default_task: str
-    target: int  # kernels.ATTITUDE or kernels.THRUST_AXIS
+    target: int  # records.ATTITUDE or records.THRUST_AXIS
     burn: bool  # the task has a burn section (engine, duration, throttle)
     observation: Callable[[TaskModel], Sequence[Entry]]  # the observation table
-    diagnostics: tuple[str, ...] = DIAGNOSTICS  # info keys beyond the reward terms (fields of kernels.OUTPUT)
+    diagnostics: tuple[str, ...] = DIAGNOSTICS  # info keys beyond the reward terms (fields of records.OUTPUT)
     steering: bool = False  # the task has a steering section (manoeuvres of the commanded direction)
-    spin: bool = False  # the task has a spin section (spin and nutation drawn at reset; kernels.SPIN_AXIS)
+    spin: bool = False  # the task has a spin section (spin and nutation drawn at reset; records.SPIN_AXIS)
 
 
 def rigid_reference(cfg: SpacecraftConfig) -> SpacecraftConfig:
@@ -79,7 +80,7 @@ def rigid_reference(cfg: SpacecraftConfig) -> SpacecraftConfig:
 def _fields_getter(keys: tuple[str, ...]) -> Callable[[tuple[Any, ...]], tuple[Any, ...]]:
     """Picks the values of the fields ``keys`` (in that order, as a tuple) from an output record's
     values (an itemgetter: it pickles with the env)."""
-    index = [K.OUTPUT_FIELDS.index(key) for key in keys]
+    index = [records.OUTPUT_FIELDS.index(key) for key in keys]
     return operator.itemgetter(*index) if len(index) > 1 else operator.itemgetter(slice(index[0], index[0] + 1))
 
 
@@ -150,7 +151,7 @@ class TaskModel:
         self.action_space = self.action.space
         self.observation_space = self.observation.space
         diagnostics = (*spec.diagnostics, *(DESATURATION_KEYS if task.desaturation.enabled else ()))
-        self.step_keys = (*K.REWARD_TERMS, *diagnostics)  # info keys of a step (fields of kernels.OUTPUT)
+        self.step_keys = (*records.REWARD_TERMS, *diagnostics)  # info keys of a step (fields of records.OUTPUT)
         self.reset_keys = diagnostics  # info keys of a reset
         self._step_values = _fields_getter(self.step_keys)
         self._reset_values = _fields_getter(self.reset_keys)
@@ -162,9 +163,9 @@ class TaskModel:
                 else np.zeros(3))
 
     def _constants(self) -> np.ndarray:
-        """The kernels' task constants (a one-element ``kernels.TASK`` array)."""
+        """The kernels' task constants (a one-element ``records.TASK`` array)."""
         task, r = self.task, self.task.reward
-        tc = np.zeros(1, K.TASK)
+        tc = np.zeros(1, records.TASK)
         tc["target"] = self.spec.target
         tc["max_rate"] = task.max_rate_deg_s * DEG
         tc["slosh_rate"] = task.slosh_rate_scale_deg_s * DEG
@@ -181,7 +182,7 @@ class TaskModel:
         tc["dt"] = task.integrator_dt
         tc["substeps"] = task.substeps
         tc["axis"] = self.axis
-        tc["thruster_action"] = K.THRUSTER_ACTIONS[task.thruster_action]
+        tc["thruster_action"] = records.THRUSTER_ACTIONS[task.thruster_action]
         tc["dry_ends"] = self.action.names == ("throttles",)  # the agent's throttles are its only actuator
         tc["engine"] = self.engine
         self.action.write_constants(tc)
@@ -242,8 +243,8 @@ class TaskModel:
         one-element record arrays) or a batch of n."""
         lead = (1,) if n is None else (n,)
         rows = () if n is None else (n,)
-        return (np.zeros(lead, K.EPISODE), np.zeros((*rows, self.n_action)),
-                np.zeros((*rows, self.observation.size), dtype=np.float32), np.zeros(lead, K.OUTPUT),
+        return (np.zeros(lead, records.EPISODE), np.zeros((*rows, self.n_action)),
+                np.zeros((*rows, self.observation.size), dtype=np.float32), np.zeros(lead, records.OUTPUT),
                 np.zeros((*rows, self.n_pend)))
 
     def reset_arrays(self, rng: np.random.Generator, p: np.ndarray, x: np.ndarray, u: np.ndarray,
@@ -254,14 +255,14 @@ class TaskModel:
         p[:] = self.p0
         x[:] = self.x0
         u[:] = 0.0
-        for name in K.EPISODE_FIELDS:
+        for name in records.EPISODE_FIELDS:
             ep[name] = 0.0
         a[:] = 0.0
         self.randomizer.apply(rng, p, x, ep["torque_max"], task.max_torque)
         q_rn = tuple(_unit(rng, 4))
         half = 0.5 * DEG * rng.uniform(0.0, init.max_error_deg)
         q_br = (math.cos(half), *(math.sin(half) * _unit(rng, 3)))
-        x[L.X_SIGMA_BN:L.X_SIGMA_BN + 3] = K.quat_to_mrp(K.quat_mul(q_rn, q_br))
+        x[L.X_SIGMA_BN:L.X_SIGMA_BN + 3] = attitude.quat_to_mrp(attitude.quat_mul(q_rn, q_br))
         x[L.X_OMEGA_BN_B:L.X_OMEGA_BN_B + 3] = _unit(rng, 3) * (DEG * rng.uniform(0.0, init.max_rate_deg_s))
         shape, n = (self.n_pend, 2), self.n_pend_moving
         x[self._i_pend_angles[:n]] = rng.uniform(-init.slosh_angle_deg, init.slosh_angle_deg, shape)[:n] * DEG
@@ -270,11 +271,11 @@ class TaskModel:
         if task.spin is not None:  # before the CoM velocity below, which depends on the body rates
             self._spin_up(rng, p, x)
         if task.burn is not None:  # the burn engine: self.engine >= 0
-            ep["d_N"] = K.quat_rotate(q_rn, tuple(self.axis))
+            ep["d_N"] = attitude.quat_rotate(q_rn, tuple(self.axis))
             ep["v_C0"] = ep["v_C_last"] = K.com_velocity(p, self.ip, x, u, np.empty(K.eval_work_size(self.ip)))
             u[self.thruster_u[self.engine]] = task.burn.throttle
         if task.steering is not None:
-            ep["turn_axis_N"] = K.quat_rotate(q_rn, tuple(self._turn_axis_B(rng)))
+            ep["turn_axis_N"] = attitude.quat_rotate(q_rn, tuple(self._turn_axis_B(rng)))
         ep["prop0"] = K.propellant_total(p, self.ip, x)
         if task.gyro != GYRO_OFF:  # the last draw: without gyro errors every other draw is as before
             ep["gyro_key"] = float(rng.integers(0, 2**53))
@@ -323,8 +324,8 @@ class TaskModel:
         info = dict(zip(self.step_keys, self._step_values(values), strict=True))
         info[SLOSH_KEY] = slosh
         code = values[TERMINATION_FIELD]
-        if code != K.NOT_DONE:
-            info[TERMINATION_KEY] = K.TERMINATIONS[code]
+        if code != records.NOT_DONE:
+            info[TERMINATION_KEY] = records.TERMINATIONS[code]
         return info
 
 
@@ -384,12 +385,12 @@ class SloshEnv(gym.Env[np.ndarray, np.ndarray]):
             raise ValueError(f"action: must have shape {self._action_shape} (got {act.shape})")
         status = K.step_one(act, *self._step_arrays, self._evaluated)
         sc = self.spacecraft
-        if status == K.ACTION_NOT_FINITE:
+        if status == records.ACTION_NOT_FINITE:
             raise ValueError(f"action: must be finite (got {act.tolist()})")
-        if status == K.ALLOCATION_LIMIT:
+        if status == records.ALLOCATION_LIMIT:
             raise RuntimeError(f"after t={sc.time:.3f} s: the RCS allocation stopped at its iteration limit; "
                                "reset the env")
-        if status == K.DIVERGED:
+        if status == records.DIVERGED:
             raise DynamicsDivergedError(f"state became non-finite after t={sc.time:.3f} s; reset the env "
                                         f"(integrator_dt={self.task.integrator_dt} may be too large)")
         if not self._evaluated:
@@ -401,7 +402,7 @@ class SloshEnv(gym.Env[np.ndarray, np.ndarray]):
         if self.render_mode == "human":
             self.render()
         values = self._out.item(0)
-        terminated = values[TERMINATION_FIELD] != K.NOT_DONE
+        terminated = values[TERMINATION_FIELD] != records.NOT_DONE
         return self._obs.copy(), values[REWARD_FIELD], terminated, False, self.model.step_info(values,
                                                                                               self._slosh.copy())
 

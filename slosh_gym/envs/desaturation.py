@@ -1,4 +1,5 @@
-"""Momentum desaturation of the reaction wheels with the RCS: the task constants of the law.
+"""Momentum desaturation of the reaction wheels with the RCS: the law (compiled, ``desaturate``,
+one call per env step in ``slosh_gym.envs.kernels.step``) and its task constants.
 
 Flight software unloads wheel momentum with thrusters (momentum management): when a wheel's
 speed |Omega_k| / Omega_max,k reaches ``start_fraction`` the RCS torque
@@ -28,6 +29,12 @@ import numpy as np
 
 from slosh_gym.allocation import nnls, rcs_torque_matrix
 from slosh_gym.config import SpacecraftConfig
+from slosh_gym.dynamics import thruster
+from slosh_gym.dynamics import vec3 as v
+from slosh_gym.dynamics.jit import jit
+from slosh_gym.dynamics.layout import p_of, x_of
+from slosh_gym.dynamics.reaction_wheel import P_RW_AXIS, P_RW_JS, P_RW_OMEGA_MAX, X_RW_OMEGA
+from slosh_gym.dynamics.registry import REACTION_WHEEL, THRUSTER
 from slosh_gym.envs.task import MAX_DESATURATION_THRUSTERS, DesaturationConfig
 
 PURE_TORQUE_TOLERANCE = 1e-6  # a unit couple's torque off its axis and net force [N m, N]
@@ -74,3 +81,47 @@ def write_constants(tc: np.ndarray, d: DesaturationConfig, sc: SpacecraftConfig,
     tc["desat_u"][0, :n] = thruster_u[fired]
     tc["desat_torque"][0, :, :n] = B
     tc["wheel_pinv"][0, :G.shape[1]] = np.linalg.pinv(G)
+
+
+@jit
+def desaturate(p, ip, x, u, ep, tc):
+    """Momentum desaturation (``slosh_gym.envs.desaturation``): after apply_action, sets the
+    switch with hysteresis, the RCS couples' throttles and the wheels' feed-forward in u."""
+    t = tc[0]
+    if t.desaturation == 0:
+        return
+    peak = 0.0
+    h = v.ZERO3
+    for k in range(t.n_wheels):
+        po = p_of(ip, REACTION_WHEEL, k)
+        omega_w = x[x_of(ip, REACTION_WHEEL, k) + X_RW_OMEGA]
+        peak = max(peak, abs(omega_w) / p[po + P_RW_OMEGA_MAX])
+        h = v.add(h, v.scale(p[po + P_RW_JS] * omega_w, v.load3(p, po + P_RW_AXIS)))
+    if peak >= t.desat_start:
+        ep.desaturating = 1.0
+    elif peak <= t.desat_stop:
+        ep.desaturating = 0.0
+    for j in range(t.n_desat_thr):
+        u[t.desat_u[j]] = 0.0
+    if ep.desaturating == 0.0:
+        return
+    for i in range(3):
+        cmd = -t.desat_gain * h[i]
+        row = 2 * i + (0 if cmd >= 0.0 else 1)
+        f = min(abs(cmd) / t.desat_couple_torque[row], 1.0)
+        for j in range(t.n_desat_thr):
+            u[t.desat_u[j]] += f * t.desat_couple[row, j]
+    torque = v.ZERO3
+    for j in range(t.n_desat_thr):
+        th = min(u[t.desat_u[j]], 1.0)
+        u[t.desat_u[j]] = th
+        torque = v.add(torque, v.scale(th, (t.desat_torque[0, j], t.desat_torque[1, j], t.desat_torque[2, j])))
+    peak = 0.0
+    for k in range(t.n_wheels):
+        peak = max(peak, abs(v.dot(v.load3(t.wheel_pinv[k], 0), torque)) / t.wheel_torque_max[k])
+    scale = min(1.0, t.desat_wheel_share / peak) if peak > 0.0 else 1.0
+    for j in range(t.n_desat_thr):
+        u[t.desat_u[j]] *= scale
+        ep.desat_propellant += thruster.flow(p, p_of(ip, THRUSTER, t.desat_thr[j]), u[t.desat_u[j]]) * t.period
+    for k in range(t.n_wheels):
+        u[t.action_u[t.a_wheel_torques + k]] += scale * v.dot(v.load3(t.wheel_pinv[k], 0), torque)

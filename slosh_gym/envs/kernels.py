@@ -22,8 +22,11 @@ the action: its entries (of ``ACTUATIONS``) sit at the offsets ``tc["a_<entry>"]
 the action) that the action table (``slosh_gym.envs.action``) sets, and each component drives the
 input ``u[tc["action_u"][k]]``, an offset the table takes from the layout (``layout.u_of``).
 
-Quaternions are (q0, q1, q2, q3), scalar first, Hamilton product; q_BN is the rotation that
-takes N onto B, so v_B = rotate(conj(q_BN), v_N) and q_BR = conj(q_RN) * q_BN.
+The helpers live beside it, one job each: the record types and codes (``records``), the action
+into the inputs (``actuation``), the momentum desaturation (``desaturation``), the guidance of the
+thrust tasks (``guidance``), the gyro errors (``sensing``); quaternion and MRP maths
+(``slosh_gym.dynamics.attitude``). This module holds the observation, reward, termination and
+diagnostics (``evaluate``), the step and their batches.
 
 Threads: unless ``NUMBA_THREADING_LAYER`` is set, importing this module selects numba's
 ``workqueue`` threading layer for the parallel batch kernels (effective if no parallel kernel
@@ -42,32 +45,36 @@ from pathlib import Path
 import numba as nb
 import numpy as np
 
-from slosh_gym.allocation import allocate_compiled
-from slosh_gym.allocation import iterations as allocation_iterations
-from slosh_gym.allocation import work_size as allocation_work_size
 from slosh_gym.dynamics import pendulum, thruster
 from slosh_gym.dynamics import vec3 as v
 from slosh_gym.dynamics._cache_guard import CORE_DIR, drop_stale_cache
-from slosh_gym.dynamics.equations import energy_momentum, mass_properties, propellant_flows
+from slosh_gym.dynamics.attitude import angle_between, load4, mrp_to_quat, quat_conj, quat_mul, quat_rotate, quat_to_mrp
+from slosh_gym.dynamics.equations import energy_momentum, propellant_flows
 from slosh_gym.dynamics.integrator import OK, all_finite, rk4_run, scratch_size
 from slosh_gym.dynamics.jit import inline, jit, pjit
-from slosh_gym.dynamics.layout import (
-    IP_N_U,
-    X_OMEGA_BN_B,
-    X_SIGMA_BN,
-    c_of,
-    count,
-    link,
-    p_of,
-    work_size,
-    x_of,
-)
+from slosh_gym.dynamics.layout import IP_N_U, X_OMEGA_BN_B, X_SIGMA_BN, c_of, count, link, p_of, work_size, x_of
 from slosh_gym.dynamics.pendulum import P_PEND_D
-from slosh_gym.dynamics.reaction_wheel import P_RW_AXIS, P_RW_JS, P_RW_OMEGA_MAX, X_RW_OMEGA
+from slosh_gym.dynamics.reaction_wheel import P_RW_OMEGA_MAX, X_RW_OMEGA
 from slosh_gym.dynamics.registry import PENDULUM, REACTION_WHEEL, TANK, THRUSTER
 from slosh_gym.dynamics.tank import P_TANK_CAPACITY
-from slosh_gym.dynamics.thruster import P_THR_FMAX
-from slosh_gym.envs.task import MAX_ACTION, MAX_DESATURATION_THRUSTERS, MAX_MANOEUVRES, MAX_RCS_THRUSTERS, MAX_WHEELS
+from slosh_gym.dynamics.vec3 import clip
+from slosh_gym.envs.actuation import allocate_rcs, apply_action, minimum_impulse, rcs_work_size
+from slosh_gym.envs.desaturation import desaturate
+from slosh_gym.envs.guidance import commanded_direction, commanded_rate
+from slosh_gym.envs.records import (
+    ACTION_NOT_FINITE,
+    ALLOCATION_LIMIT,
+    ATTITUDE,
+    BURN_COMPLETE,
+    DIVERGED,
+    NOT_DONE,
+    NUTATION_LIMIT,
+    PROPELLANT_EXHAUSTED,
+    RATE_LIMIT,
+    SPIN_AXIS,
+    STEPPED,
+)
+from slosh_gym.envs.sensing import measured_rate, walk_gyro_bias
 
 # the kernels inline the core and call the allocator: their cache is dropped when the envs', the core's
 # or the allocator's source changes
@@ -75,226 +82,7 @@ drop_stale_cache(Path(__file__).resolve().parent, [*CORE_DIR.glob("*.py"), CORE_
 if "NUMBA_THREADING_LAYER" not in os.environ:
     nb.config.THREADING_LAYER = "workqueue"  # type: ignore[attr-defined]  # numba.config has no stubs for its options
 
-# what the task steers: B onto a target attitude R, the thrust axis onto a commanded direction, or the
-# spin axis b3 onto the angular momentum (nutation control)
-ATTITUDE, THRUST_AXIS, SPIN_AXIS = 0, 1, 2
-# how a thruster's action component a in [-1, 1] becomes its throttle
-AFFINE, POSITIVE = 0, 1  # (a + 1) / 2 (-1 is off; v0 tasks) | max(a, 0) (0 and below are off)
-THRUSTER_ACTIONS = {"affine": AFFINE, "positive": POSITIVE}
-
-# status of one env step (``step``)
-STEPPED, ACTION_NOT_FINITE, DIVERGED, ALLOCATION_LIMIT = 0, 1, 2, 3
-
-# termination codes; TERMINATIONS[code] is the name reported in info["termination"]
-NOT_DONE, RATE_LIMIT, PROPELLANT_EXHAUSTED, BURN_COMPLETE, NUTATION_LIMIT = 0, 1, 2, 3, 4
-TERMINATIONS = ("", "rate_limit", "propellant_exhausted", "burn_complete", "nutation_limit")
-
-# what the kernels can observe; a task's observation table picks from these by name
-OBSERVABLES = (
-    "attitude_error",  # (3) sigma_BR, MRP of B relative to the target R (short rotation)
-    "commanded_direction",  # (3) commanded thrust direction in B, unit vector
-    "commanded_rate",  # (3) the guidance's angular rate of the commanded direction in B / max_rate, clipped
-    "rate",  # (3) omega_BN_B / max_rate, clipped
-    "fuel",  # (T) per tank: (its propellant + its slosh masses) / capacity
-    "burn_remaining",  # (1) burn time remaining / duration
-    "previous_action",  # (A) the clipped action of the last step (zeros after a reset)
-    "slosh",  # (6P) privileged: per pendulum, rod direction in B, rod rate / (length slosh_rate)
-    "wheel_speeds",  # (W) per reaction wheel: speed relative to B / max speed, clipped
-    "transverse_rate",  # (2) omega_1, omega_2 / transverse_scale, clipped (SPIN_AXIS tasks)
-    "spin_rate",  # (1) omega_3 / spin_scale, clipped
-    "nutation_estimate",  # (1) atan(I_t |omega_t| / (I_3 omega_3)) / max_nutation, nominal inertia, clipped
-)
-
-# what the kernels can map an action entry to; a task's action table picks from these by name
-ACTUATIONS = (
-    "torque_B",  # (3) external torque a_i * ep.torque_max_i about b_i [N m]
-    "rcs_torque_B",  # (3) body torque a_i * rcs_scale_i, allocated to the agent's thrusters (allocate_rcs)
-    "throttles",  # (n_thr_action) the agent's thrusters' throttles (``throttle``)
-    "wheel_torques",  # (n_wheels) reaction-wheel motor torques a_k * wheel_torque_max_k [N m]
-)
-
-# task constants, by name
-TASK = np.dtype([
-    ("target", np.int64),  # ATTITUDE or THRUST_AXIS
-    ("max_rate", np.float64),  # [rad/s] omega scale and termination bound
-    ("slosh_rate", np.float64),  # [rad/s] rod-rate scale
-    ("tolerance", np.float64),  # [rad] bonus tolerance
-    ("w_attitude", np.float64),
-    ("w_rate", np.float64),
-    ("w_effort", np.float64),
-    ("w_propellant", np.float64),  # per kg
-    ("w_precision", np.float64),
-    ("precision_floor", np.float64),  # [rad] the precision term's full-score error
-    ("bonus", np.float64),
-    ("penalty", np.float64),
-    ("period", np.float64),  # [s] control period
-    ("dt", np.float64),  # [s] RK4 step
-    ("substeps", np.int64),  # RK4 steps per env step
-    ("axis", np.float64, 3),  # thrust axis in B (THRUST_AXIS tasks)
-    ("thruster_action", np.int64),  # AFFINE or POSITIVE
-    ("dry_ends", np.int64),  # 1: thrusters are the only actuator, all their tanks empty ends the episode
-    ("engine", np.int64),  # thruster index of the burn engine, -1 for none
-    ("n_wheels", np.int64),  # wheels the action commands (its wheel_torques entry)
-    ("wheel_torque_max", np.float64, MAX_WHEELS),  # [N m] its torque for action 1
-    ("burn_steps", np.int64),  # env steps of the burn, 0 for none
-    ("n_manoeuvres", np.int64),  # steps or ramps of the commanded direction (at most MAX_MANOEUVRES)
-    ("manoeuvre_step", np.int64, MAX_MANOEUVRES),  # env step at which manoeuvre k starts
-    ("manoeuvre_angle", np.float64, MAX_MANOEUVRES),  # [rad] its turn about ep.turn_axis_N
-    ("manoeuvre_ramp", np.int64, MAX_MANOEUVRES),  # env steps of its constant-rate ramp, 0: a step
-    # momentum desaturation (slosh_gym.envs.desaturation; the wheels are the n_wheels above)
-    ("desaturation", np.int64),  # 1: on
-    ("desat_start", np.float64),  # wheel speed fraction that starts it
-    ("desat_stop", np.float64),  # ... and stops it
-    ("desat_gain", np.float64),  # [1/s]
-    ("desat_wheel_share", np.float64),  # the feed-forward's bound, share of each wheel's max torque
-    ("n_desat_thr", np.int64),  # thrusters it fires
-    ("desat_thr", np.int64, MAX_DESATURATION_THRUSTERS),  # their thruster indices
-    ("desat_u", np.int64, MAX_DESATURATION_THRUSTERS),  # their throttles' offsets in u
-    ("desat_couple", np.float64, (6, MAX_DESATURATION_THRUSTERS)),  # row 2 i + s: throttles of the couple about
-    # +b_i (s = 0) or -b_i (s = 1), peak 1
-    ("desat_couple_torque", np.float64, 6),  # [N m] that couple's torque about its axis
-    ("desat_torque", np.float64, (3, MAX_DESATURATION_THRUSTERS)),  # [N m] each thruster's at full throttle
-    ("wheel_pinv", np.float64, (MAX_WHEELS, 3)),  # G^+ of the spin axes
-    # the action (slosh_gym.envs.action): where each component drives u, the agent's thrusters' inputs
-    ("action_u", np.int64, MAX_ACTION),  # offset in u of the input action component k drives (-1: allocated)
-    ("agent_u", np.int64, MAX_ACTION),  # offset in u of agent thruster k's throttle (agent_thr order)
-    ("n_thr_action", np.int64),  # action components that are throttles (the throttles entry)
-    # rcs_torque_B entry: the torque action a_i * rcs_scale_i allocated to the agent's thrusters
-    ("rcs_scale", np.float64, 3),  # [N m] torque of action 1 per body axis
-    ("rcs_r", np.float64, (MAX_RCS_THRUSTERS, 3)),  # [m] agent thruster k's position in B (nominal)
-    ("rcs_f", np.float64, (MAX_RCS_THRUSTERS, 3)),  # [N] its force at full throttle in B (nominal)
-    ("rcs_cost", np.float64, MAX_RCS_THRUSTERS),  # [kg/s] its propellant flow at full throttle (nominal)
-    # nutation control (SPIN_AXIS tasks)
-    ("max_nutation", np.float64),  # [rad] termination bound and the attitude term's scale
-    ("transverse_scale", np.float64),  # [rad/s] observation scale of omega_1, omega_2
-    ("spin_scale", np.float64),  # [rad/s] observation scale of omega_3
-    ("spin_inertia", np.float64, 2),  # [kg m^2] nominal transverse and spin moments about the CoM (the estimate's)
-    # optional realism (0: off)
-    ("gyro_noise", np.float64),  # [rad/s] sigma per axis of the white noise on each observed body-rate sample
-    ("gyro_walk", np.float64),  # [rad/s] sigma per axis of the gyro bias's increment per env step
-    ("min_impulse", np.float64),  # [N s] minimum impulse bit of the agent's thrusters
-    *((f"o_{name}", np.int64) for name in OBSERVABLES),  # offset of the entry in obs, -1: not observed
-    *((f"a_{name}", np.int64) for name in ACTUATIONS),  # offset of the entry in the action, -1: not in it
-])
-
-# this episode's values, by name
-EPISODE = np.dtype([
-    ("torque_max", np.float64, 3),  # max torque per body axis [N m]
-    ("q_RN", np.float64, 4),  # target attitude (THRUST_AXIS tasks: any frame whose thrust axis is on d_N)
-    ("d_N", np.float64, 3),  # commanded direction in N at the start (THRUST_AXIS tasks)
-    ("turn_axis_N", np.float64, 3),  # the manoeuvres turn d_N about this unit vector, normal to it
-    ("v_C0", np.float64, 3),  # CoM velocity at reset [m/s, N]
-    ("v_C_last", np.float64, 3),  # CoM velocity at the last step whose delta-V was counted [m/s, N]
-    ("dv_path", np.float64),  # sum over steps of |delta-V of the step| [m/s]
-    ("dv_along", np.float64),  # sum over steps of (delta-V of the step) . (commanded direction) [m/s]
-    ("dv_counted", np.float64),  # the last step counted into dv_path and dv_along
-    ("prop0", np.float64),  # propellant at reset [kg]
-    ("step", np.float64),  # env steps taken
-    ("desaturating", np.float64),  # 1 while the momentum desaturation fires
-    ("desat_propellant", np.float64),  # [kg] commanded to its thrusters since reset
-    ("gyro_key", np.float64),  # this episode's key of the gyro noise (an integer < 2^53, drawn at reset)
-    ("gyro_bias", np.float64, 3),  # [rad/s] the gyro bias now (a random walk from zero)
-])
-
-# the episode values that depend on the slosh masses' motion (CoM velocities include their share), the
-# ones a rigid reference's replayed episode does not share with its sloshing vehicle
-SLOSH_DEPENDENT_EPISODE_FIELDS = ("v_C0", "v_C_last")
-
-# reward terms (summed in this order) and diagnostics, by name: the info keys
-REWARD_TERMS = ("reward_attitude", "reward_rate", "reward_effort", "reward_propellant", "reward_precision",
-                "reward_bonus", "reward_termination")
-OUTPUT = np.dtype([
-    ("reward", np.float64),
-    *((name, np.float64) for name in REWARD_TERMS),
-    ("attitude_error_deg", np.float64),  # attitude (THRUST_AXIS: thrust-axis; SPIN_AXIS: nutation) error [deg]
-    ("rate_deg_s", np.float64),  # |omega_BR| (SPIN_AXIS: |omega_1, omega_2|) [deg/s]
-    ("propellant_used_kg", np.float64),  # since reset, all thrusters
-    ("delta_v_achieved", np.float64),  # |delta-V| of the CoM since reset [m/s] (tasks with a burn)
-    ("delta_v_direction_error_deg", np.float64),  # angle of delta-V from the commanded direction [deg]
-    ("delta_v_loss", np.float64),  # share of the delta-V gained not along the commanded direction (count_delta_v)
-    ("manoeuvre", np.float64),  # manoeuvres of the commanded direction started so far
-    ("desaturating", np.float64),  # 1 while the momentum desaturation fires (this step's inputs)
-    ("desaturation_propellant_kg", np.float64),  # commanded to its thrusters since reset
-    ("termination", np.int64),  # termination code
-])
-
-
-def field_names(record: np.dtype) -> tuple[str, ...]:
-    """The field names of a record type (a structured dtype), in order."""
-    if record.names is None:
-        raise TypeError(f"record: {record} is not a structured dtype (it has no fields)")
-    return record.names
-
-
-EPISODE_FIELDS = field_names(EPISODE)
-OUTPUT_FIELDS = field_names(OUTPUT)
-
 RAD2DEG = 180.0 / math.pi
-
-
-# ---- attitude helpers ---------------------------------------------------------------------
-
-
-@inline
-def load4(a, i):
-    return a[i], a[i + 1], a[i + 2], a[i + 3]
-
-
-@inline
-def quat_conj(q):
-    return q[0], -q[1], -q[2], -q[3]
-
-
-@inline
-def quat_mul(a, b):
-    """Hamilton product a * b."""
-    return (
-        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
-    )
-
-
-@inline
-def quat_rotate(q, r):
-    """The vector r rotated by the unit quaternion q (active rotation)."""
-    w = (q[1], q[2], q[3])
-    t = v.scale(2.0, v.cross(w, r))
-    return v.add(r, v.add(v.scale(q[0], t), v.cross(w, t)))
-
-
-@inline
-def mrp_to_quat(s):
-    s2 = v.dot(s, s)
-    k = 2.0 / (1.0 + s2)
-    return (1.0 - s2) / (1.0 + s2), k * s[0], k * s[1], k * s[2]
-
-
-@inline
-def quat_to_mrp(q):
-    """MRP of the short rotation (|sigma| <= 1): the quaternion is taken with q0 >= 0."""
-    sign = 1.0 if q[0] >= 0.0 else -1.0
-    k = sign / (1.0 + sign * q[0])
-    return k * q[1], k * q[2], k * q[3]
-
-
-@inline
-def angle_between(a, b):
-    """Angle between two vectors [rad] (0 when either is zero)."""
-    return math.atan2(math.sqrt(v.norm2(v.cross(a, b))), v.dot(a, b))
-
-
-@inline
-def clip(value, lo, hi):
-    return min(max(value, lo), hi)
-
-
-@inline
-def rotate_about(k, angle, d):
-    """d rotated by angle [rad] about the unit vector k (Rodrigues)."""
-    c, s = math.cos(angle), math.sin(angle)
-    return v.add(v.add(v.scale(c, d), v.scale(s, v.cross(k, d))), v.scale((1.0 - c) * v.dot(k, d), k))
 
 
 # ---- per spacecraft -----------------------------------------------------------------------
@@ -327,217 +115,6 @@ def com_velocity(p, ip, x, u, w):
     em = w[n:n + 12]
     energy_momentum(p, ip, x, u, w[:n], em)
     return em[8] / em[11], em[9] / em[11], em[10] / em[11]
-
-
-# ---- optional realism: rate-gyro errors, minimum impulse bit -------------------------------
-# The gyro noise is a counter-based generator: sample n of an episode is splitmix64 (Steele, Lea
-# and Flood 2014) of key + (n + 1) * golden, a function of the episode's key (drawn from the env's
-# seeded generator at reset) and of the step alone, so it is the same in a single env, in any row
-# of a batch and when a state is evaluated twice.
-_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
-_MIX1, _MIX2 = np.uint64(0xBF58476D1CE4E5B9), np.uint64(0x94D049BB133111EB)
-_S11, _S27, _S30, _S31 = np.uint64(11), np.uint64(27), np.uint64(30), np.uint64(31)
-_UNIFORMS_PER_STEP = np.uint64(8)  # white noise: uniforms 0-3, bias increments: 4-7
-_WHITE, _WALK = np.uint64(0), np.uint64(4)
-
-
-@inline
-def noise_uniform(key, n):
-    """Uniform sample n of stream ``key`` (both uint64), in (0, 1)."""
-    z = key + (n + np.uint64(1)) * _GOLDEN
-    z = (z ^ (z >> _S30)) * _MIX1
-    z = (z ^ (z >> _S27)) * _MIX2
-    z = z ^ (z >> _S31)
-    return (float(z >> _S11) + 0.5) * (1.0 / 9007199254740992.0)
-
-
-@inline
-def noise_normals(ep, slot):
-    """Three standard normals of this step's uniforms from ``slot`` (Box-Muller on two pairs)."""
-    key = np.uint64(ep.gyro_key)
-    n = np.uint64(ep.step) * _UNIFORMS_PER_STEP + slot
-    r1 = math.sqrt(-2.0 * math.log(noise_uniform(key, n)))
-    a1 = 2.0 * math.pi * noise_uniform(key, n + np.uint64(1))
-    r2 = math.sqrt(-2.0 * math.log(noise_uniform(key, n + np.uint64(2))))
-    a2 = 2.0 * math.pi * noise_uniform(key, n + np.uint64(3))
-    return r1 * math.cos(a1), r1 * math.sin(a1), r2 * math.cos(a2)
-
-
-@inline
-def walk_gyro_bias(t, ep):
-    """One step of the gyro bias's random walk (after apply_action counted the step)."""
-    if t.gyro_walk > 0.0:
-        v.store3(ep.gyro_bias, 0, v.add(v.load3(ep.gyro_bias, 0), v.scale(t.gyro_walk, noise_normals(ep, _WALK))))
-
-
-@inline
-def measured_rate(t, ep, omega):
-    """The rate gyros' omega_BN_B: the true rate plus the bias and this step's white noise."""
-    if t.gyro_noise == 0.0 and t.gyro_walk == 0.0:
-        return omega
-    return v.add(v.add(omega, v.load3(ep.gyro_bias, 0)), v.scale(t.gyro_noise, noise_normals(ep, _WHITE)))
-
-
-@inline
-def minimum_impulse(p, ip, u, agent_thr, tc):
-    """The agent's thrusters whose impulse this control period, throttle * period * thrust, is
-    below the minimum impulse bit fire nothing; the others fire as commanded."""
-    t = tc[0]
-    if t.min_impulse == 0.0:
-        return
-    for k in range(agent_thr.shape[0]):
-        i = t.agent_u[k]
-        if u[i] * t.period * p[p_of(ip, THRUSTER, agent_thr[k]) + P_THR_FMAX] < t.min_impulse:
-            u[i] = 0.0
-
-
-@inline
-def throttle(t, a):
-    """The throttle in [0, 1] of a thruster action component a in [-1, 1]."""
-    if t.thruster_action == POSITIVE:
-        return max(a, 0.0)
-    return 0.5 * (a + 1.0)
-
-
-@jit
-def apply_action(action, a, u, ep, agent_thr, tc):
-    """a = clip(action, -1, 1); each entry into the inputs its components drive (``action_u``):
-    torques a_i * max_i, the throttles and the wheels' motor torques a_k * max_k (an rcs_torque_B
-    entry is allocate_rcs's); one more step in ep. Returns False, writing nothing, when the action
-    is not finite."""
-    if not all_finite(action, action.shape[0]):
-        return False
-    t = tc[0]
-    for k in range(action.shape[0]):
-        a[k] = clip(action[k], -1.0, 1.0)
-    if t.a_torque_B >= 0:
-        for i in range(3):
-            o = t.a_torque_B + i
-            u[t.action_u[o]] = a[o] * ep.torque_max[i]
-    for k in range(t.n_thr_action):
-        o = t.a_throttles + k
-        u[t.action_u[o]] = throttle(t, a[o])
-    for k in range(t.n_wheels):
-        o = t.a_wheel_torques + k
-        u[t.action_u[o]] = a[o] * t.wheel_torque_max[k]
-    ep.step += 1.0
-    return True
-
-
-@jit
-def rcs_work_size(ip):
-    """Length of allocate_rcs's scratch: the mass properties (13), the torque matrix W (3, n), the
-    command (3), the throttles (n) and the allocator's work, for n = all the thrusters (the
-    agent's RCS thrusters are some of them)."""
-    n = count(ip, THRUSTER)
-    return 13 + 3 * n + 3 + n + allocation_work_size(3, n)
-
-
-@jit
-def allocate_rcs(p, ip, x, u, a, agent_thr, tc, s):
-    """rcs_torque action mode, after apply_action: the torque command L_i = a_i * rcs_scale_i
-    allocated to the agent's thrusters about the current centre of mass by
-    ``slosh_gym.allocation`` (the classical baselines' allocator: met exactly inside the RCS
-    envelope, scaled down with its direction kept outside it, least propellant), from their
-    nominal positions, forces and flows; the throttles into u. s: scratch of ``rcs_work_size``
-    (nothing is allocated). Returns the allocator's status (0: optimal)."""
-    t = tc[0]
-    if t.a_rcs_torque_B < 0:
-        return 0
-    n = agent_thr.shape[0]
-    mp = s[:13]
-    W = s[13:13 + 3 * n].reshape((3, n))
-    command = s[13 + 3 * n:16 + 3 * n]
-    thr = s[16 + 3 * n:16 + 4 * n]
-    work = s[16 + 4 * n:16 + 4 * n + allocation_work_size(3, n)]
-    mass_properties(p, ip, x, mp)
-    r_c = v.load3(mp, 1)
-    for k in range(n):
-        col = v.cross(v.sub(v.load3(t.rcs_r[k], 0), r_c), v.load3(t.rcs_f[k], 0))
-        for i in range(3):
-            W[i, k] = col[i]
-    for i in range(3):
-        command[i] = a[t.a_rcs_torque_B + i] * t.rcs_scale[i]
-    _, status = allocate_compiled(W, command, t.rcs_cost[:n], allocation_iterations(3, n), thr, work)
-    for k in range(n):
-        u[t.agent_u[k]] = thr[k]
-    return status
-
-
-@jit
-def desaturate(p, ip, x, u, ep, tc):
-    """Momentum desaturation (``slosh_gym.envs.desaturation``): after apply_action, sets the
-    switch with hysteresis, the RCS couples' throttles and the wheels' feed-forward in u."""
-    t = tc[0]
-    if t.desaturation == 0:
-        return
-    peak = 0.0
-    h = v.ZERO3
-    for k in range(t.n_wheels):
-        po = p_of(ip, REACTION_WHEEL, k)
-        omega_w = x[x_of(ip, REACTION_WHEEL, k) + X_RW_OMEGA]
-        peak = max(peak, abs(omega_w) / p[po + P_RW_OMEGA_MAX])
-        h = v.add(h, v.scale(p[po + P_RW_JS] * omega_w, v.load3(p, po + P_RW_AXIS)))
-    if peak >= t.desat_start:
-        ep.desaturating = 1.0
-    elif peak <= t.desat_stop:
-        ep.desaturating = 0.0
-    for j in range(t.n_desat_thr):
-        u[t.desat_u[j]] = 0.0
-    if ep.desaturating == 0.0:
-        return
-    for i in range(3):
-        cmd = -t.desat_gain * h[i]
-        row = 2 * i + (0 if cmd >= 0.0 else 1)
-        f = min(abs(cmd) / t.desat_couple_torque[row], 1.0)
-        for j in range(t.n_desat_thr):
-            u[t.desat_u[j]] += f * t.desat_couple[row, j]
-    torque = v.ZERO3
-    for j in range(t.n_desat_thr):
-        th = min(u[t.desat_u[j]], 1.0)
-        u[t.desat_u[j]] = th
-        torque = v.add(torque, v.scale(th, (t.desat_torque[0, j], t.desat_torque[1, j], t.desat_torque[2, j])))
-    peak = 0.0
-    for k in range(t.n_wheels):
-        peak = max(peak, abs(v.dot(v.load3(t.wheel_pinv[k], 0), torque)) / t.wheel_torque_max[k])
-    scale = min(1.0, t.desat_wheel_share / peak) if peak > 0.0 else 1.0
-    for j in range(t.n_desat_thr):
-        u[t.desat_u[j]] *= scale
-        ep.desat_propellant += thruster.flow(p, p_of(ip, THRUSTER, t.desat_thr[j]), u[t.desat_u[j]]) * t.period
-    for k in range(t.n_wheels):
-        u[t.action_u[t.a_wheel_torques + k]] += scale * v.dot(v.load3(t.wheel_pinv[k], 0), torque)
-
-
-@inline
-def commanded_direction(t, ep):
-    """The commanded direction in N now, and the number of manoeuvres started. Manoeuvre k turns
-    it by its angle at its step, or over its ramp by angle * min((step - start) / ramp, 1)."""
-    angle = 0.0
-    started = 0
-    for k in range(t.n_manoeuvres):
-        if ep.step >= t.manoeuvre_step[k]:
-            n = t.manoeuvre_ramp[k]
-            if n == 0:
-                angle += t.manoeuvre_angle[k]
-            else:
-                angle += t.manoeuvre_angle[k] * min((ep.step - t.manoeuvre_step[k]) / n, 1.0)
-            started += 1
-    d = v.load3(ep.d_N, 0)
-    if started == 0:
-        return d, started
-    return rotate_about(v.load3(ep.turn_axis_N, 0), angle, d), started
-
-
-@inline
-def commanded_rate(t, ep):
-    """The guidance's angular rate of the commanded direction in N [rad/s] over the coming
-    control period: angle / (ramp period) about ep.turn_axis_N for each ramp under way."""
-    rate = 0.0
-    for k in range(t.n_manoeuvres):
-        n = t.manoeuvre_ramp[k]
-        if n > 0 and t.manoeuvre_step[k] <= ep.step < t.manoeuvre_step[k] + n:
-            rate += t.manoeuvre_angle[k] / (n * t.period)
-    return v.scale(rate, v.load3(ep.turn_axis_N, 0))
 
 
 @inline

@@ -1,6 +1,6 @@
 """Observation layouts: each task declares its observation once, as a table of entries.
 
-An entry has a name (one of ``kernels.OBSERVABLES``), a size, bounds and a scale (physical
+An entry has a name (one of ``records.OBSERVABLES``), a size, bounds and a scale (physical
 value = observation component * scale). The table gives the observation space (its Box),
 the offsets the compiled kernels write each entry at, and the accessor that reads an entry
 by name::
@@ -23,7 +23,7 @@ import numpy as np
 from gymnasium import spaces
 
 from slosh_gym.config import SpacecraftConfig
-from slosh_gym.envs import kernels as K
+from slosh_gym.envs import records
 from slosh_gym.envs.entry_table import entry_offsets
 from slosh_gym.envs.task import TaskConfig
 
@@ -32,7 +32,7 @@ from slosh_gym.envs.task import TaskConfig
 class Entry:
     """One row of an observation table."""
 
-    name: str  # one of kernels.OBSERVABLES
+    name: str  # one of records.OBSERVABLES
     size: int
     low: float
     high: float
@@ -45,7 +45,7 @@ class ObservationLayout:
     """The observation of a task: its entries in order, their offsets and its Box."""
 
     def __init__(self, entries: Sequence[Entry]) -> None:
-        self.names, self.offsets, self.size = entry_offsets("observation", entries, K.OBSERVABLES, "observable")
+        self.names, self.offsets, self.size = entry_offsets("observation", entries, records.OBSERVABLES, "observable")
         self.entries = tuple(entries)
         self._scale = {e.name: np.broadcast_to(np.asarray(e.scale, dtype=float), (e.size,)) for e in self.entries}
         low = np.concatenate([np.full(e.size, e.low) for e in self.entries]).astype(np.float32)
@@ -64,7 +64,7 @@ class ObservationLayout:
 
     def write_offsets(self, tc: np.ndarray) -> None:
         """Set the kernels' offsets ``tc["o_<entry>"]``: -1 for entries the task does not observe."""
-        for name in K.OBSERVABLES:
+        for name in records.OBSERVABLES:
             tc[f"o_{name}"] = self.offsets.get(name, -1)
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from slosh_gym.envs import burn, kernels
+from slosh_gym.envs import burn, records
 from slosh_gym.envs.core import DIAGNOSTICS, SloshEnv, TaskModel, TaskSpec
 from slosh_gym.envs.observation import Entry, rate_entry
 from slosh_gym.envs.vector import SloshVectorEnv
@@ -21,7 +21,7 @@ def observation(m: TaskModel) -> Sequence[Entry]:
     return (first, commanded_rate, *rest)
 
 
-SPEC = TaskSpec(env_id="SloshGym/PitchProgram-v0", default_task="pitch_program", target=kernels.THRUST_AXIS,
+SPEC = TaskSpec(env_id="SloshGym/PitchProgram-v0", default_task="pitch_program", target=records.THRUST_AXIS,
                 burn=True, steering=True, observation=observation,
                 diagnostics=(*DIAGNOSTICS, "delta_v_achieved", "delta_v_loss", "manoeuvre"))
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import replace
 
-from slosh_gym.envs import kernels
+from slosh_gym.envs import records
 from slosh_gym.envs.core import SloshEnv, TaskModel, TaskSpec
 from slosh_gym.envs.observation import (
     Entry,
@@ -30,7 +30,7 @@ def observation(m: TaskModel) -> Sequence[Entry]:
     )
 
 
-SPEC = TaskSpec(env_id="SloshGym/Pointing-v0", default_task="pointing", target=kernels.ATTITUDE, burn=False,
+SPEC = TaskSpec(env_id="SloshGym/Pointing-v0", default_task="pointing", target=records.ATTITUDE, burn=False,
                 observation=observation)
 
 

@@ -19,10 +19,11 @@ from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
+from slosh_gym.dynamics import attitude
 from slosh_gym.dynamics import layout as L
 from slosh_gym.dynamics.attitude import mrp_to_dcm
 from slosh_gym.dynamics.equations import fed_mass_points
-from slosh_gym.envs import kernels as K
+from slosh_gym.envs import guidance, records
 
 if TYPE_CHECKING:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -66,14 +67,14 @@ def scene(model: TaskModel, p: np.ndarray, x: np.ndarray, ep: np.ndarray, obs: n
         "slosh_N": masses @ dcm_nb.T,
     }
     parts = "orange: tanks   purple: slosh masses"
-    if model.spec.target == K.ATTITUDE:
+    if model.spec.target == records.ATTITUDE:
         drawn["legend"] = f"solid red, green, blue: body axes   dashed: target axes   {parts}"
-        drawn["target_axes_N"] = np.array([K.quat_rotate(tuple(ep["q_RN"]), tuple(e))
+        drawn["target_axes_N"] = np.array([attitude.quat_rotate(tuple(ep["q_RN"]), tuple(e))
                                            for e in np.eye(3)])
     else:
         drawn["legend"] = f"red, green: b1, b2   black: thrust axis   magenta: delta-V   {parts}"
         drawn["thrust_axis_N"] = dcm_nb @ model.axis
-        drawn["delta_v_direction_N"] = np.array(K.commanded_direction(model.constants[0], ep)[0])
+        drawn["delta_v_direction_N"] = np.array(guidance.commanded_direction(model.constants[0], ep)[0])
     return drawn
 
 

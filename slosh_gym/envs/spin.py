@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from slosh_gym.envs import kernels
+from slosh_gym.envs import records
 from slosh_gym.envs.core import RPM, SloshEnv, TaskModel, TaskSpec
 from slosh_gym.envs.observation import Entry, fuel_entry, previous_action_entry, slosh_entries
 from slosh_gym.envs.vector import SloshVectorEnv
@@ -30,7 +30,7 @@ def observation(m: TaskModel) -> Sequence[Entry]:
     )
 
 
-SPEC = TaskSpec(env_id="SloshGym/SpinNutation-v0", default_task="spin_nutation", target=kernels.SPIN_AXIS,
+SPEC = TaskSpec(env_id="SloshGym/SpinNutation-v0", default_task="spin_nutation", target=records.SPIN_AXIS,
                 burn=False, spin=True, observation=observation)
 
 
@@ -197,7 +197,7 @@ class SpinNutationVectorEnv(SloshVectorEnv):
 
 
 SPEC_BURN = TaskSpec(env_id="SloshGym/SpinNutationBurn-v0", default_task="spin_nutation_burn",
-                     target=kernels.SPIN_AXIS, burn=True, spin=True, observation=observation)
+                     target=records.SPIN_AXIS, burn=True, spin=True, observation=observation)
 
 
 class SpinNutationBurnEnv(SpinNutationEnv):

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from slosh_gym.envs import burn, kernels
+from slosh_gym.envs import burn, records
 from slosh_gym.envs.core import DIAGNOSTICS, SloshEnv, TaskSpec
 from slosh_gym.envs.vector import SloshVectorEnv
 
-SPEC = TaskSpec(env_id="SloshGym/ThrustSteering-v0", default_task="thrust_steering", target=kernels.THRUST_AXIS,
+SPEC = TaskSpec(env_id="SloshGym/ThrustSteering-v0", default_task="thrust_steering", target=records.THRUST_AXIS,
                 burn=True, steering=True, observation=burn.observation,
                 diagnostics=(*DIAGNOSTICS, "delta_v_achieved", "delta_v_loss", "manoeuvre"))
 SPEC_V1 = replace(SPEC, env_id="SloshGym/ThrustSteering-v1", default_task="thrust_steering_v1")
@@ -153,7 +153,7 @@ class ThrustSteeringV1Env(ThrustSteeringEnv):
     torque limit of the classical baseline's search (`mrp_pd_ff`, 79 N m; 110 and 140 N m trip
     the rate limit). Each step the env allocates L to the thrusters (`task.thrusters`) about the
     current centre of mass with the classical baselines' allocator (`slosh_gym.allocation`, the
-    compiled `slosh_gym.envs.kernels.allocate_rcs`): met exactly inside the envelope, scaled
+    compiled `slosh_gym.envs.actuation.allocate_rcs`): met exactly inside the envelope, scaled
     down with its direction kept outside it, at least propellant, from the thrusters' nominal
     positions, thrust and flow (a randomised thrust scale makes the delivered torque differ,
     as on a real vehicle). The propellant is real: the allocated throttles drain the tank.

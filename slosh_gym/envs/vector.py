@@ -47,6 +47,7 @@ from gymnasium.vector.utils import batch_space
 
 from slosh_gym.checks import check_int
 from slosh_gym.envs import kernels as K
+from slosh_gym.envs import records
 from slosh_gym.envs.core import SLOSH_KEY, TERMINATION_KEY, TaskModel, TaskSpec
 from slosh_gym.envs.guards import action_array, require_reset, seed_value
 from slosh_gym.envs.serial import PARALLEL_FROM, evaluate_rows, step_rows
@@ -182,9 +183,9 @@ class SloshVectorEnv(VectorEnv):
         # NEXT_STEP: the sub-envs that ended last step start their next episode instead
         restart = self.finished if self.autoreset_mode == AutoresetMode.NEXT_STEP else np.zeros_like(self.finished)
         restarting = bool(restart.any())  # else the masking below is skipped (most steps; SAME_STEP always)
-        diverged = (self._status != K.STEPPED) & ~restart if restarting else self._status != K.STEPPED
-        if diverged.any() and (self._status[diverged] == K.ALLOCATION_LIMIT).any():
-            raise RuntimeError(f"sub-envs {np.flatnonzero(self._status == K.ALLOCATION_LIMIT).tolist()}: the RCS "
+        diverged = (self._status != records.STEPPED) & ~restart if restarting else self._status != records.STEPPED
+        if diverged.any() and (self._status[diverged] == records.ALLOCATION_LIMIT).any():
+            raise RuntimeError(f"sub-envs {np.flatnonzero(self._status == records.ALLOCATION_LIMIT).tolist()}: the RCS "
                                "allocation stopped at its iteration limit; reset them")
         if diverged.any():
             raise DynamicsDivergedError(f"sub-envs {np.flatnonzero(diverged).tolist()}: state became "
@@ -202,7 +203,7 @@ class SloshVectorEnv(VectorEnv):
             self._evaluate()
         self.elapsed += 1
         rewards = self.OUT["reward"].copy()
-        terminated = self.OUT["termination"] != K.NOT_DONE
+        terminated = self.OUT["termination"] != records.NOT_DONE
         truncated = (self.elapsed >= self.max_episode_steps if self.max_episode_steps is not None
                      else np.zeros(self.num_envs, dtype=bool))
         if restarting:
@@ -250,7 +251,7 @@ class SloshVectorEnv(VectorEnv):
         if ended.any():
             names = np.full(self.num_envs, None, dtype=object)
             for i in np.flatnonzero(ended):
-                names[i] = K.TERMINATIONS[int(out["termination"][i])]
+                names[i] = records.TERMINATIONS[int(out["termination"][i])]
             infos[TERMINATION_KEY], infos[f"_{TERMINATION_KEY}"] = names, ended.copy()
         for key in [k for k in infos if k.startswith("_") and not infos[k].any()]:
             del infos[key], infos[key[1:]]

@@ -15,7 +15,7 @@ from stable_baselines3 import PPO  # noqa: E402
 
 from agents.expected_command import expected_clip  # noqa: E402
 from agents.policies import PPOPolicy  # noqa: E402
-from slosh_gym.envs import kernels as K  # noqa: E402
+from slosh_gym.envs import actuation  # noqa: E402
 from slosh_gym.envs.sb3 import make_sb3_vec_env  # noqa: E402
 
 
@@ -65,7 +65,7 @@ def _commands(env: object, actions: np.ndarray) -> np.ndarray:
     u = np.empty((len(actions), sc.u.shape[0]))
     for k, action in enumerate(actions):
         row, a, ep = sc.u.copy(), base._a.copy(), base._ep.copy()
-        assert K.apply_action(np.asarray(action, dtype=np.float64), a, row, ep[0], m.agent_thr, m.constants)
+        assert actuation.apply_action(np.asarray(action, dtype=np.float64), a, row, ep[0], m.agent_thr, m.constants)
         u[k] = row
     return u
 

@@ -14,8 +14,7 @@ import pytest
 import slosh_gym
 from slosh_gym.dynamics import layout as L
 from slosh_gym.dynamics.registry import EFFECTORS, REACTION_WHEEL, THRUSTER
-from slosh_gym.envs import core
-from slosh_gym.envs import kernels as K
+from slosh_gym.envs import actuation, core, records
 from slosh_gym.envs.action import ENTRIES, ActionLayout, Entry
 from slosh_gym.envs.task import ACTION_MODES, MAX_ACTION
 from slosh_gym.spacecraft import build_arrays
@@ -45,14 +44,15 @@ def _inputs(env: Any, action: np.ndarray) -> np.ndarray:
     base = env.unwrapped
     m, sc = base.model, base.spacecraft
     u, a, ep = np.zeros_like(sc.u), base._a.copy(), base._ep.copy()
-    assert K.apply_action(np.asarray(action, dtype=np.float64), a, u, ep[0], m.agent_thr, m.constants)
-    assert K.allocate_rcs(sc.p, sc.ip, sc.x, u, a, m.agent_thr, m.constants, np.empty(K.rcs_work_size(sc.ip))) == 0
+    assert actuation.apply_action(np.asarray(action, dtype=np.float64), a, u, ep[0], m.agent_thr, m.constants)
+    work = np.empty(actuation.rcs_work_size(sc.ip))
+    assert actuation.allocate_rcs(sc.p, sc.ip, sc.x, u, a, m.agent_thr, m.constants, work) == 0
     return u
 
 
 def test_every_action_mode_and_actuation_has_its_declaration_and_its_case_here() -> None:
-    assert set(ENTRIES) == set(K.ACTUATIONS)
-    assert {name for names in ACTION_MODES.values() for name in names} == set(K.ACTUATIONS)
+    assert set(ENTRIES) == set(records.ACTUATIONS)
+    assert {name for names in ACTION_MODES.values() for name in names} == set(records.ACTUATIONS)
     assert set(MODE_CASES) == set(ACTION_MODES)
 
 

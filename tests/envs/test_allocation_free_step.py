@@ -1,6 +1,6 @@
 """An env step allocates nothing in compiled code: the rcs_torque mode's allocator (its torque
 matrix, command, throttles and the simplex's arrays) works in the env's scratch
-(``kernels.rcs_work_size``), like the RK4 sub-steps and the evaluation. Counted with numba's
+(``actuation.rcs_work_size``), like the RK4 sub-steps and the evaluation. Counted with numba's
 runtime statistics, which see every array compiled code allocates, and also count each array
 argument a compiled call receives from Python (once per call, whatever the call does)."""
 

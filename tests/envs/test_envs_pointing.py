@@ -308,7 +308,7 @@ def test_the_default_timing_keeps_an_episode_conservative() -> None:
 def test_pointing_v1_precision_term_at_known_errors(error_deg: float, score: float) -> None:
     """The env's precision reward at attitude errors set exactly, against the values the task's
     documented weight and 0.01 deg floor give: a floor or weight off in the kernel fails."""
-    from slosh_gym.envs import kernels as K
+    from slosh_gym.dynamics import attitude
 
     env = gym.make("SloshGym/Pointing-v1", initial=STILL, randomization=NO_RANDOMIZATION).unwrapped
     env.reset(seed=4)
@@ -316,7 +316,7 @@ def test_pointing_v1_precision_term_at_known_errors(error_deg: float, score: flo
     axis = np.array([0.6, -0.8, 0.0])
     q_br = (math.cos(half), *(math.sin(half) * axis))
     sc = env.spacecraft
-    sc.x[L.X_SIGMA_BN:L.X_SIGMA_BN + 3] = K.quat_to_mrp(K.quat_mul(tuple(env._ep[0]["q_RN"]), q_br))
+    sc.x[L.X_SIGMA_BN:L.X_SIGMA_BN + 3] = attitude.quat_to_mrp(attitude.quat_mul(tuple(env._ep[0]["q_RN"]), q_br))
     env._evaluate()
     out = env._out[0]
     assert out["attitude_error_deg"] == pytest.approx(error_deg, rel=1e-9)

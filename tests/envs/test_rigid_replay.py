@@ -8,7 +8,7 @@ import pytest
 from slosh_gym.dynamics import layout as L
 from slosh_gym.dynamics.registry import THRUSTER
 from slosh_gym.dynamics.thruster import P_THR_FMAX
-from slosh_gym.envs import BurnEnv, PointingEnv
+from slosh_gym.envs import BurnEnv, PointingEnv, records
 from slosh_gym.envs import kernels as K
 
 
@@ -16,8 +16,8 @@ def _episode_start(env: PointingEnv) -> dict[str, np.ndarray]:
     sc, m = env.spacecraft, env.model
     thrust = sc.p[L.table(m.ip, THRUSTER)[:, L.ROW_P] + P_THR_FMAX]
     # every episode value but the CoM velocities, which include the swinging slosh masses' share
-    episode = np.concatenate([np.ravel(env._ep[name]) for name in K.EPISODE.names
-                              if name not in K.SLOSH_DEPENDENT_EPISODE_FIELDS])
+    episode = np.concatenate([np.ravel(env._ep[name]) for name in records.EPISODE.names
+                              if name not in records.SLOSH_DEPENDENT_EPISODE_FIELDS])
     return {"obs": env._obs.copy(), "attitude": sc.x[L.X_SIGMA_BN:L.X_OMEGA_BN_B + 3].copy(),
             "episode": episode, "hub": sc.p[:L.P_HUB_SIZE].copy(), "thrust": np.array(thrust),
             "propellant": np.array([K.propellant_total(sc.p, m.ip, sc.x)])}
