@@ -1,7 +1,7 @@
 """``rgb_array`` frames drawn with a light rasteriser (Pillow's ``ImageDraw``): ~2 ms a frame
 (``benchmarks/bench_render.py``), against 75-160 ms for the matplotlib 3D view on the same states.
 
-The same scene as the matplotlib view (``rendering.scene``), projected orthographically from
+The same scene as the matplotlib view (``scene.scene``), projected orthographically from
 the matplotlib default viewpoint (elevation 30 deg, azimuth -60 deg) so that both views look
 alike: the hub box, the body axes b1, b2, b3 (solid red, green, blue), the target axes (dashed,
 Pointing) or the thrust axis (solid black) and the delta-V direction (dashed magenta, Burn),
@@ -11,15 +11,12 @@ triad of the inertial axes n1, n2, n3 in the lower left corner for orientation.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, cast
+from typing import cast
 
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
-from slosh_gym.envs.rendering import CIRCLE, EDGES, scene
-
-if TYPE_CHECKING:
-    from slosh_gym.envs.core import TaskModel
+from slosh_gym.envs.scene import CIRCLE, EDGES, SceneModel, scene
 
 RGB = tuple[int, int, int]
 WHITE: RGB = (255, 255, 255)
@@ -67,7 +64,7 @@ class RasterRenderer:
         xy += self.centre
         return xy
 
-    def draw(self, model: TaskModel, p: np.ndarray, x: np.ndarray, ep: np.ndarray, obs: np.ndarray,
+    def draw(self, model: SceneModel, p: np.ndarray, x: np.ndarray, ep: np.ndarray, obs: np.ndarray,
              out: np.ndarray, time: float) -> np.ndarray:
         drawn = scene(model, p, x, ep, obs, out, time)
         image = self._background(drawn["legend"]).copy()
