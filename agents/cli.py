@@ -16,7 +16,7 @@ from typing import Any
 
 def policy_help() -> str:
     """The POLICY argument's help, listing what the package ships."""
-    from agents.baselines import BASELINES
+    from agents.baselines.registry import BASELINES
     from slosh_gym.resources import shipped_configs, shipped_models
 
     return (f"a policy: a shipped PPO model by name ({', '.join(shipped_models())}), a PPO model folder (e.g. "
@@ -52,8 +52,8 @@ def _count(text: str) -> int:
 
 
 def train_parser() -> argparse.ArgumentParser:
-    from agents.algorithms import ALGORITHMS
-    from agents.engines import ENGINES
+    from agents.runs.algorithms import ALGORITHMS
+    from agents.runs.engines import ENGINES
 
     p = argparse.ArgumentParser(
         prog="slosh-gym train",
@@ -93,7 +93,7 @@ def train_parser() -> argparse.ArgumentParser:
 
 def main_train(argv: list[str] | None = None) -> int:
     args = train_parser().parse_args(argv)
-    from agents.train import train
+    from agents.training.train import train
 
     out = train(args.config, total_timesteps=args.timesteps, output_dir=args.output, resume=args.resume,
                 seed=args.seed, num_envs=args.num_envs, progress_bar=not args.no_progress, verbose=args.verbose,
@@ -131,7 +131,7 @@ def sweep_parser() -> argparse.ArgumentParser:
 
 def main_sweep(argv: list[str] | None = None) -> int:
     args = sweep_parser().parse_args(argv)
-    from agents.sweep import run_sweep
+    from agents.training.sweep import run_sweep
 
     out = run_sweep(args.sweep, resume=args.resume, address=args.address, output_dir=args.output, storage=args.storage)
     print(f"sweep tables in {out} (summary.md, summary.csv, results.csv, sweep.png)")
@@ -177,14 +177,14 @@ def evaluate_parser() -> argparse.ArgumentParser:
 
 def main_evaluate(argv: list[str] | None = None) -> int:
     args = evaluate_parser().parse_args(argv)
-    from agents.evaluate import evaluate
+    from agents.evaluation.evaluate import evaluate
 
     result = evaluate(args.policies, episodes=args.episodes, seed=args.seed, env_id=args.env_id,
                       env_kwargs=args.env_kwargs, output_dir=args.output, plot_episodes=args.plot_episodes,
                       plots=not args.no_plots, success={"error_deg": args.tol_deg, "rate_deg_s": args.tol_rate},
                       names=args.names, overwrite=args.overwrite)
     if args.rigid_reference:
-        from agents.comparison import report_rigid_reference
+        from agents.evaluation.rigid_reference import report_rigid_reference
 
         report_rigid_reference(args.policies, result["env_id"], result["env_kwargs"],
                                list(range(args.seed, args.seed + args.episodes)), args.output, args.names,
@@ -212,10 +212,9 @@ def main_rollout(argv: list[str] | None = None) -> int:
 
     import numpy as np
 
-    from agents.evaluate import resolve_env
-    from agents.plots import plot_episode
-    from agents.policies import load_policy
-    from agents.rollout import run_episodes
+    from agents.evaluation.plots import plot_episode
+    from agents.evaluation.rollout import run_episodes
+    from agents.policies.factory import load_policy, resolve_env
 
     env_id, env_kwargs = resolve_env([args.policy], args.env_id, args.env_kwargs)
     policy = load_policy(args.policy)
@@ -290,13 +289,13 @@ def main_demo(argv: list[str] | None = None) -> int:
 
 
 def main_benchmark(argv: list[str] | None = None) -> int:
-    from agents.benchmark import main_benchmark as benchmark
+    from agents.training.benchmark import main_benchmark as benchmark
 
     return benchmark(argv)
 
 
 def main_export_onnx(argv: list[str] | None = None) -> int:
-    from agents.onnx_export import main_export
+    from agents.policies.onnx_export import main_export
 
     return main_export(argv)
 

@@ -23,7 +23,7 @@ def demo_parser() -> argparse.ArgumentParser:
 
 def main_demo(argv: list[str] | None = None) -> int:
     args = demo_parser().parse_args(argv)
-    from agents.evaluate import evaluate
+    from agents.evaluation.evaluate import evaluate
 
     print(f"evaluating {args.model}, the MRP PD and eigenaxis-slew baselines on {args.episodes} seeded episodes")
     evaluate([str(args.model), "baseline:mrp_pd", "baseline:eigenaxis_slew"], episodes=args.episodes, seed=args.seed,

@@ -17,8 +17,8 @@ import argparse
 import time
 
 import slosh_gym  # noqa: F401  (registers the environments)
-from agents.rllib_engine import ppo_config
-from agents.train import load_run_config
+from agents.runs.run_config import load_run_config
+from agents.training.rllib_engine import ppo_config
 
 MODES = {"native": "vector_entry_point", "sync": "sync"}
 

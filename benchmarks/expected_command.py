@@ -3,10 +3,10 @@
 For each shipped model, on held-out episodes (default seeds 50000..50099, the model cards'),
 the same model with ``deterministic_action="mean"`` (the Gaussian's mean clipped to [-1, 1],
 the earlier behaviour) and ``"expected"`` (the expected physical command,
-``agents.expected_command``; today's default), beside the task's strongest classical baseline
+``agents.policies.expected_command``; today's default), beside the task's strongest classical baseline
 on the same episodes: mean / median / p90 of each headline metric, success, losses of control
 (episodes ended by a termination other than the task's normal end), and paired ratios of means
-with bootstrap 95 % CIs (``agents.stats``).
+with bootstrap 95 % CIs (``agents.evaluation.stats``).
 
     python benchmarks/expected_command.py                     # every shipped model, 100 episodes
     python benchmarks/expected_command.py burn_v1_ppo --episodes 20
@@ -19,10 +19,10 @@ import time
 
 import numpy as np
 
-from agents.comparison import Horizons, headline_metrics, metric_values, paired_table
-from agents.evaluate import model_env
-from agents.policies import PPOPolicy, load_policy
-from agents.rollout import NORMAL_ENDS, run_episodes
+from agents.evaluation.comparison import Horizons, headline_metrics, metric_values, paired_table
+from agents.evaluation.rollout import NORMAL_ENDS, run_episodes
+from agents.policies.factory import load_policy, model_env
+from agents.policies.sb3 import PPOPolicy
 from slosh_gym.resources import shipped_models
 
 # the strongest classical baseline of each task (benchmarks/slosh_vs_rigid.py, the model cards)

@@ -92,8 +92,8 @@ SCOPES: dict[str, Scope] = {
                          "tests/agents/test_agents_baselines.py::"
                          "test_allocation_is_non_negative_bounded_and_exact_when_feasible"),
                         "off"),
-    "stats": Scope("agents/stats.py", ("tests/agents/test_agents_comparison.py",), "cached"),
-    "run_files": Scope("agents/run_files.py", ("tests/agents/test_run_safety.py",), "cached"),
+    "stats": Scope("agents/evaluation/stats.py", ("tests/agents/test_agents_comparison.py",), "cached"),
+    "run_files": Scope("agents/runs/run_files.py", ("tests/agents/test_run_safety.py",), "cached"),
     # test_observation_history.py trains PPO (minutes per mutant): left out
     "observation": Scope("slosh_gym/envs/observation.py", ("tests/envs/test_envs_observation.py",), "cached"),
     "randomization": Scope("slosh_gym/envs/randomization.py", ("tests/envs/test_envs_config.py",), "cached"),

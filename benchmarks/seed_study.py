@@ -11,11 +11,11 @@ Each RUN is a ``slosh-gym train`` output folder (one training seed). The script
   ``--seed .. --seed + --episodes - 1`` of the env's default task (``--env-kwargs`` to change it);
 - prints, per run, the training seed, wall time, success rate, the fraction of episodes whose
   final error is within ``--precision-deg``, and the mean of each of the env's headline metrics
-  (``agents.comparison.headline_metrics``: e.g. settling time, RMS and final error and
+  (``agents.evaluation.comparison.headline_metrics``: e.g. settling time, RMS and final error and
   propellant; ThrustSteering-v0's per-manoeuvre settling time and residual error); their mean
   and Student's t 95 % CI across training seeds; the same for each baseline; and the median-seed
   run against each baseline on the same episodes (ratio of means with a paired bootstrap 95 % CI,
-  ``agents.comparison``). Settling and success use ``--tol-deg`` (as ``slosh-gym evaluate``);
+  ``agents.evaluation.comparison``). Settling and success use ``--tol-deg`` (as ``slosh-gym evaluate``);
 - draws the learning curves of every run (``evaluations.csv``) to ``--output``/learning_curves.png
   and writes the tables to ``--output``/study.md and study.json.
 
@@ -34,15 +34,15 @@ from typing import Any
 import numpy as np
 import yaml
 
-from agents.comparison import Horizons, headline_metrics, metric_values, paired_table
-from agents.plots import plot_learning_curves
-from agents.policies import load_policy
-from agents.rollout import DEFAULT_SUCCESS, run_episodes
-from agents.sweep_table import mean_ci95
+from agents.evaluation.comparison import Horizons, headline_metrics, metric_values, paired_table
+from agents.evaluation.plots import plot_learning_curves
+from agents.evaluation.rollout import DEFAULT_SUCCESS, run_episodes
+from agents.policies.factory import load_policy
+from agents.training.sweep_table import mean_ci95
 
 # per-run columns besides the headline metrics: (key, header, format)
 FIXED_COLUMNS = (("success_rate", "success", "{:.0%}"), ("within_precision", "final err <= precision", "{:.0%}"))
-# the headline metrics' columns (agents.comparison.headline_metrics): key -> (header, format);
+# the headline metrics' columns (agents.evaluation.comparison.headline_metrics): key -> (header, format);
 # another metric is headed by its key
 METRIC_COLUMNS = {
     "settling_time_s": ("mean settling [s]", "{:.1f}"),
@@ -66,7 +66,7 @@ def columns(env_id: str) -> tuple[tuple[str, str, str], ...]:
 def episode_figures(rows: list[dict[str, Any]], horizons: Horizons, precision_deg: float,
                     metrics: tuple[str, ...]) -> dict[str, float]:
     """Success rate, the fraction of final errors within ``precision_deg`` and the mean of each
-    metric (a settling that never came counts as the time left, ``agents.comparison.metric_values``)."""
+    metric (a settling that never came counts as the time left, ``agents.evaluation.comparison.metric_values``)."""
     final = np.array([r["final_error_deg"] for r in rows])
     return {"success_rate": float(np.mean([r["success"] for r in rows])),
             "within_precision": float(np.mean(final <= precision_deg)),

@@ -8,7 +8,7 @@ or 0 .. 39, as each gain file says):
 - same baseline: the sloshing vehicle's best baseline on both vehicles.
 
 Both on replayed episodes (same target, initial state and randomised parameters, checked),
-ratio of means slosh/rigid with a paired bootstrap 95 % CI (agents/stats.py), settling to
+ratio of means slosh/rigid with a paired bootstrap 95 % CI (agents/evaluation/stats.py), settling to
 ``--tol-deg`` (default 0.1 deg). The best baselines and gain sets (``BEST``, shipped in
 ``configs/baselines/``) are the winners of benchmarks/tune_baselines.py.
 
@@ -22,8 +22,8 @@ from __future__ import annotations
 import argparse
 import time
 
-from agents.comparison import format_ratio_table, rigid_reference
-from agents.policies import load_policy
+from agents.evaluation.rigid_reference import format_ratio_table, rigid_reference
+from agents.policies.factory import load_policy
 
 # task: env id, best baseline on the sloshing vehicle, best on the rigid equivalent
 BEST = {

@@ -3,7 +3,7 @@
 For each condition (``CONDITIONS``: rate-gyro errors, a minimum impulse bit) the ANC flies the
 held-out seeds 10000 .. 10000 + N - 1 with it and without it; the episodes are the same draws
 (the gyro's noise key is each reset's last draw, so every other draw is unchanged). Per metric:
-mean with / mean without, a paired bootstrap 95 % CI (agents/stats.py); the peak nutation after
+mean with / mean without, a paired bootstrap 95 % CI (agents/evaluation/stats.py); the peak nutation after
 the first 60 s (the tuning's capture) is reported too. ``--policy`` flies the conditions
 (default: the shipped ANC, ``baseline:anc``); the reference without realism always flies
 ``baseline:anc``.
@@ -20,10 +20,10 @@ from typing import Any
 
 import numpy as np
 
-from agents.comparison import Horizons, headline_metrics, metric_values, paired_table
-from agents.policies import load_policy
-from agents.rollout import run_episodes
-from agents.stats import paired_ratio
+from agents.evaluation.comparison import Horizons, headline_metrics, metric_values, paired_table
+from agents.evaluation.rollout import run_episodes
+from agents.evaluation.stats import paired_ratio
+from agents.policies.factory import load_policy
 
 ENV_ID = "SloshGym/SpinNutation-v0"
 REFERENCE = "baseline:anc"

@@ -18,7 +18,7 @@ inertia I about the CoM (small-angle MRP sigma ~ angle / 4): K = 4 I w_c^2, P = 
     python benchmarks/tune_baselines.py spin_gyro --seeds 8       # the same with rate-gyro noise and bias walk
 
 Settling times are to ``--tol-deg`` (default 0.1 deg). The spin task's grid is the ANC's phase window
-and deadband (agents.nutation); a candidate fails an episode that terminates or whose nutation
+and deadband (agents.baselines.nutation); a candidate fails an episode that terminates or whose nutation
 exceeds 0.5 deg after the first 60 s (the capture), and the rest are sorted by propellant.
 """
 
@@ -31,9 +31,10 @@ from typing import Any
 
 import numpy as np
 
-from agents.baselines import make_baseline
-from agents.comparison import Horizons, headline_metrics, metric_values
-from agents.rollout import make_batch, run_episodes
+from agents.baselines.registry import make_baseline
+from agents.evaluation.comparison import Horizons, headline_metrics, metric_values
+from agents.evaluation.rollout import run_episodes
+from agents.runs.envs import make_batch
 from slosh_gym.spacecraft import Spacecraft
 
 # task -> env id, env kwargs, baselines with their extra gain grids, PD grid, fixed gains

@@ -1,4 +1,4 @@
-"""The git revision a run records (agents.train.source_revision): the package's own source tree
+"""The git revision a run records (agents.training.train.source_revision): the package's own source tree
 only, never a repository an installed copy happens to sit in."""
 
 import shutil
@@ -9,7 +9,8 @@ import pytest
 
 pytest.importorskip("stable_baselines3", reason="the 'train' extra (stable-baselines3, torch) is not installed")
 
-from agents.train import REPO, source_revision  # noqa: E402
+from agents.runs.run_config import REPO  # noqa: E402
+from agents.training.train import source_revision  # noqa: E402
 
 pytestmark = pytest.mark.skipif(shutil.which("git") is None, reason="git is not installed")
 

@@ -1,4 +1,4 @@
-# ANC gains (agents.nutation) for SloshGym/SpinNutation-v0, the sloshing vehicle: the least propellant of
+# ANC gains (agents.baselines.nutation) for SloshGym/SpinNutation-v0, the sloshing vehicle: the least propellant of
 # the search on tuning seeds 0..7 that keeps the nutation below 0.5 deg after the first 60 s in every
 # episode (52.2 g mean, peak 0.157 deg; 36 candidates, the 9 with a 10 deg window failed: too slow a capture):
 #   python benchmarks/tune_baselines.py spin --seeds 8

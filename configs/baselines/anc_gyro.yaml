@@ -1,4 +1,4 @@
-# ANC gains (agents.nutation) for SloshGym/SpinNutation-v0's sloshing vehicle with a MEMS-class rate gyro's
+# ANC gains (agents.baselines.nutation) for SloshGym/SpinNutation-v0's sloshing vehicle with a MEMS-class rate gyro's
 # errors (task spin_nutation_gyro: 0.05 deg/s white noise per 20 ms sample, bias walk 5e-4 deg/s/sqrt(s)): the
 # least propellant of the search on tuning seeds 0..7 that keeps the nutation below 0.5 deg after the first 60 s
 # in every episode (51.95 g mean, peak 0.082 deg; 36 candidates, the 9 with a 10 deg window failed):

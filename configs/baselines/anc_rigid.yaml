@@ -1,4 +1,4 @@
-# ANC gains (agents.nutation) for the rigid reference of SloshGym/SpinNutation-v0 (slosh: false): the least
+# ANC gains (agents.baselines.nutation) for the rigid reference of SloshGym/SpinNutation-v0 (slosh: false): the least
 # propellant of the search on tuning seeds 0..7 with the nutation below 0.5 deg after the first 60 s
 # (30.5 g mean, peak 0.399 deg; 36 candidates, none failed):
 #   python benchmarks/tune_baselines.py spin --seeds 8 --rigid

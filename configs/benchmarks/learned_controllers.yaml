@@ -1,7 +1,7 @@
 # The learned controllers that beat classical control, across tasks: PPO (5 training seeds each) on the
 # two tasks whose action is a body torque the env allocates to the RCS, each against its strongest
 # classical baseline through the same allocation, on the task's headline metric (the delta-V lost to
-# thrust misalignment, agents.comparison.headline_metrics), held-out episodes disjoint from training
+# thrust misalignment, agents.evaluation.comparison.headline_metrics), held-out episodes disjoint from training
 # (its evaluations: 5000..5063) and the sweeps' scoring (10000..10099). docs/benchmark.md has the table.
 #   slosh-gym benchmark learned_controllers --output runs/bench_learned_controllers [--address auto]
 name: learned_controllers

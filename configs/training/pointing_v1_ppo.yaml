@@ -35,7 +35,7 @@ ppo:
   net_arch: [64, 64]
   activation: tanh
   log_std_init: -0.5
-# training-only terms on top of the env's reward (agents.train.ShapedReward): a bonus that saturates
+# training-only terms on top of the env's reward (agents.training.sb3_engine.ShapedReward): a bonus that saturates
 # within ~1 deg and the potential-based progress term; the env's precision term covers 1 .. 0.01 deg
 reward_shaping: {precision_weight: 2.0, error_scale_deg: 2.0, rate_scale_deg_s: 0.1, progress_weight: 200.0}
 eval: {freq: 100_000, episodes: 64, seed: 5000, env_kwargs: null}   # the training's model selection

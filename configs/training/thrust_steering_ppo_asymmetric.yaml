@@ -1,12 +1,12 @@
 # Pilot, not a shipped model's config: thrust_steering_ppo (PPO for SloshGym/ThrustSteering-v0,
 # the default kick_stage task) with an asymmetric critic: observe_slosh adds the privileged slosh
-# entry, which only the critic reads (agents.asymmetric), at the 4M decisions of
+# entry, which only the critic reads (agents.runs.asymmetric), at the 4M decisions of
 # thrust_steering_ppo's pilots; its other values:
 #   slosh-gym train thrust_steering_ppo_asymmetric --seed 1 --output runs/ts_asymmetric_s1
 #   slosh-gym evaluate runs/ts_asymmetric_s1/final --env-kwargs '{"observe_slosh": true}' --tol-deg 0.1
 # Measured with training seed 1 (409 s on 2 shared cores), its final/ model on the held-out seeds
 # 50000..50099, settling to 0.1 deg, paired with the same seed of the reference
-# 'slosh-gym train thrust_steering_ppo --seed 1 --timesteps 4000000' (agents.comparison ratios):
+# 'slosh-gym train thrust_steering_ppo --seed 1 --timesteps 4000000' (agents.evaluation.comparison ratios):
 #   residual error after each manoeuvre 0.141 deg against 0.052 (x2.70 [1.41, 5.29]; a few
 #   episodes with large errors: median final error 0.074 deg); manoeuvre settling 16.3 s against
 #   7.7 s (x2.11 [1.91, 2.32]); propellant 3.46 kg (x1.01). No gain: the shipped config keeps the

@@ -4,7 +4,7 @@
 #   slosh-gym train thrust_steering_ppo_history --seed 1 --output runs/ts_history_s1
 # Measured with training seed 1 (362 s on 2 shared cores), its final/ model on the held-out seeds
 # 50000..50099, settling to 0.1 deg, paired with the same seed of the reference
-# 'slosh-gym train thrust_steering_ppo --seed 1 --timesteps 4000000' (agents.comparison ratios):
+# 'slosh-gym train thrust_steering_ppo --seed 1 --timesteps 4000000' (agents.evaluation.comparison ratios):
 #   residual error after each manoeuvre 0.069 deg against 0.052 (x1.32 [1.23, 1.41]);
 #   manoeuvre settling 15.5 s against 7.7 s (x2.00 [1.82, 2.20]; 67 % of manoeuvres settled to
 #   0.1 deg against 96 %); propellant 3.44 kg (x1.00). No gain: the shipped config keeps k = 1.

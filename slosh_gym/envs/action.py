@@ -4,7 +4,7 @@ An entry has a name (one of ``kernels.ACTUATIONS``), a size, the physical comman
 component, ``command = scale * (clip(a, floor, 1) + shift)`` in ``unit``, and the inputs of u
 it drives, offsets the layout gives (``layout.u_of``), never arithmetic on the registry's order.
 The table gives the action space (every component in [-1, 1], the kernels' clip), each
-component's command floor (``agents.expected_command``), the offsets and input slots the
+component's command floor (``agents.policies.expected_command``), the offsets and input slots the
 compiled kernels map the action with, and access by name::
 
     table = env.unwrapped.model.action

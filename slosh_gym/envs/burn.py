@@ -144,7 +144,7 @@ class BurnEnv(SloshEnv):
     1 - sum_k dv_k . d / sum_k |dv_k| over the steps k (dv_k the CoM's velocity change in
     step k), to second order the thrust-weighted mean of theta^2 / 2 (`delta_v_loss` 3e-5 is
     a 0.45 deg RMS error). It heads the task's evaluation tables
-    (`agents.comparison.headline_metrics`).
+    (`agents.evaluation.comparison.headline_metrics`).
 
     ## Version History
 

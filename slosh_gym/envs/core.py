@@ -130,7 +130,8 @@ class TaskModel:
         self.thruster_u = L.input_offsets(self.ip, THRUSTER)  # offset in u of each thruster's throttle
         self.action = action_layout(Vehicle(task, sc, self.ip, self.p0, self.x0, agent))
         self.n_action = self.action.size
-        # each action component's floor, below which its physical command no longer changes (agents.expected_command)
+        # each action component's floor, below which its physical command no longer changes
+        # (agents.policies.expected_command)
         self.command_floor = self.action.floor
         self.n_u = int(self.ip[L.IP_N_U])
         self.axis = np.array(sc.thrusters[engine].direction, dtype=float) if engine >= 0 else np.zeros(3)

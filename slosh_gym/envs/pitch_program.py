@@ -142,7 +142,7 @@ class PitchProgramEnv(SloshEnv):
     `manoeuvre`: how many segments of the programme have started). The headline metric is
     `delta_v_loss`, measured from the CoM's velocity over the whole burn; then the programme's
     tracking error: the RMS and the peak of theta from the start of the first ramp to the end
-    of the burn (`agents.manoeuvres.programme_metrics`). The two agree: a thrust-axis error
+    of the burn (`agents.evaluation.manoeuvres.programme_metrics`). The two agree: a thrust-axis error
     theta wastes the fraction 1 - cos(theta) ~ theta^2 / 2 of the thrust, so the steering
     loss is mean(theta^2) / 2 = RMS^2 / 2.
 

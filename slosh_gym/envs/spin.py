@@ -51,7 +51,7 @@ class SpinNutationEnv(SloshEnv):
 
     With `slosh: false` the same vehicle has its slosh masses locked at rest: its nutation
     stays constant (to < 1e-3 deg over the episode), so any growth is the liquid's doing.
-    Measured with the classical ANC (`anc`, `agents/nutation.py`; each vehicle's gains from its
+    Measured with the classical ANC (`anc`, `agents/baselines/nutation.py`; each vehicle's gains from its
     own search, `python benchmarks/slosh_vs_rigid.py --episodes 40 --env
     SloshGym/SpinNutation-v0`, 40 held-out seeds, paired 95 % CI), slosh/rigid: propellant
     x1.76 [1.67, 1.86] (54.3 / 30.9 g per 600 s). The rigid vehicle spends its hydrazine on the

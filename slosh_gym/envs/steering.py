@@ -123,7 +123,7 @@ class ThrustSteeringEnv(SloshEnv):
     that did not go along the commanded direction of its step, as in `BurnEnv`) and `manoeuvre`
     (how many manoeuvres have started). The headline metric is `delta_v_loss`, what the
     steering costs the burn; then per manoeuvre the settling time after each step and the
-    residual error before the next (`agents.rollout`); the whole-episode RMS error is
+    residual error before the next (`agents.evaluation.rollout`); the whole-episode RMS error is
     dominated by the commanded steps themselves.
 
     ## Version History

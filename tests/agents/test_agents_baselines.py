@@ -1,10 +1,10 @@
-"""MRP PD baseline and RCS thruster allocation (agents.baselines)."""
+"""MRP PD baseline and RCS thruster allocation (agents.baselines.mrp)."""
 
 import numpy as np
 import pytest
 
-from agents.baselines import make_baseline
-from agents.rollout import run_episodes
+from agents.baselines.registry import make_baseline
+from agents.evaluation.rollout import run_episodes
 from slosh_gym.allocation import allocate, nnls, rcs_torque_matrix
 from slosh_gym.config import load_spacecraft_config
 

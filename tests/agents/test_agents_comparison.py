@@ -5,10 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from agents.baselines import make_baseline
+from agents.baselines.registry import make_baseline
 from agents.cli import main
-from agents.comparison import Horizons, headline_metrics, metric_values, paired_table, rigid_reference
-from agents.stats import PairedRatio, paired_ratio
+from agents.evaluation.comparison import Horizons, headline_metrics, metric_values, paired_table
+from agents.evaluation.rigid_reference import rigid_reference
+from agents.evaluation.stats import PairedRatio, paired_ratio
 
 # Burn-v0 on kick_stage, 20 s, the 18 % slosh mass released 30 deg off its rest direction
 EXCITED = {"spacecraft": "kick_stage", "initial": {"slosh_angle_deg": 30.0, "max_error_deg": 1.0},

@@ -1,4 +1,4 @@
-"""Evaluation, plots and the command-line front ends (agents.evaluate, agents.plots, agents.cli)."""
+"""Evaluation, plots and the command-line front ends (agents.evaluation.evaluate, .plots, agents.cli)."""
 
 import csv
 import json
@@ -38,12 +38,12 @@ def _evaluate_into(out, *extra):
 
 
 def test_evaluate_refuses_an_output_it_cannot_write_before_any_episode(tmp_path, capsys, monkeypatch):
-    import agents.evaluate
+    import agents.evaluation.evaluate
 
     def never(*args, **kwargs):
         raise AssertionError("an episode ran")
 
-    monkeypatch.setattr(agents.evaluate, "run_episodes", never)
+    monkeypatch.setattr(agents.evaluation.evaluate, "run_episodes", never)
     (tmp_path / "a_file").write_text("mine")
     with pytest.raises(ValueError, match=r"--output: '.*a_file' is a file, not a folder \(in '.*a_file/ev'\)"):
         _evaluate_into(tmp_path / "a_file" / "ev")
@@ -73,7 +73,7 @@ def test_evaluate_into_a_non_empty_folder_needs_overwrite_which_keeps_other_file
 
 
 def test_burn_metrics_include_delta_v(tmp_path):
-    from agents.evaluate import evaluate
+    from agents.evaluation.evaluate import evaluate
 
     res = evaluate(["baseline:mrp_pd_thrusters@mrp_pd_burn"], episodes=2, seed=0,
                    env_id="SloshGym/Burn-v0", output_dir=tmp_path, plot_episodes=0, verbose=False)
@@ -117,7 +117,7 @@ def test_train_help_names_every_shipped_run_config(capsys):
 
 @pytest.mark.parametrize("parser", [evaluate_parser, rollout_parser])
 def test_policy_help_lists_every_shipped_model_baseline_and_gain_set(parser, capsys):
-    from agents.baselines import BASELINES
+    from agents.baselines.registry import BASELINES
     from slosh_gym.resources import shipped_configs, shipped_models
 
     with pytest.raises(SystemExit):
@@ -137,7 +137,7 @@ def test_an_unknown_model_name_lists_the_shipped_models(tmp_path):
 
 
 def test_learning_curves_plot_every_run_from_its_evaluations_csv(tmp_path):
-    from agents.plots import plot_learning_curves
+    from agents.evaluation.plots import plot_learning_curves
 
     header = "timesteps,wall_s,success_rate,mean_return,mean_final_error_deg\n"
     runs = {}

@@ -1,4 +1,4 @@
-"""The classical ANC baseline (agents.nutation) on SloshGym/SpinNutation-v0: pure b2 couples,
+"""The classical ANC baseline (agents.baselines.nutation) on SloshGym/SpinNutation-v0: pure b2 couples,
 capture of the nutation, nothing spent on the rigid reference once captured, a held nutation on
 the sloshing vehicle that grows without it."""
 
@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from agents.baselines import make_baseline
+from agents.baselines.registry import make_baseline
 from slosh_gym.allocation import rcs_force_matrix, rcs_torque_matrix
 from slosh_gym.envs import PointingEnv, SpinNutationEnv
 

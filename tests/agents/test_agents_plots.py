@@ -1,4 +1,4 @@
-"""The comparison figure (agents.plots): the task's headline metrics, paired per seed, common bins."""
+"""The comparison figure (agents.evaluation.plots): the task's headline metrics, paired per seed, common bins."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from agents.cli import main
-from agents.comparison import Horizons, headline_metrics
-from agents.plots import common_bins, comparison_figure, informative
+from agents.evaluation.comparison import Horizons, headline_metrics
+from agents.evaluation.plots import common_bins, comparison_figure, informative
 from tests.helpers import assert_drawn
 
 SEEDS = list(range(100, 120))

@@ -8,11 +8,11 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from agents.baselines import make_baseline
-from agents.policies import load_policy
-from agents.rollout import run_episodes
-from agents.shaping import impulses
-from agents.slew import bang_coast_bang, dcm_to_mrp, principal_dcm
+from agents.baselines.registry import make_baseline
+from agents.baselines.shaping import impulses
+from agents.baselines.slew import bang_coast_bang, dcm_to_mrp, principal_dcm
+from agents.evaluation.rollout import run_episodes
+from agents.policies.factory import load_policy
 from slosh_gym.config import load_spacecraft_config, to_dict
 from slosh_gym.dynamics.equations import mass_properties
 

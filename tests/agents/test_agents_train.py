@@ -1,4 +1,4 @@
-"""PPO training, save/load and resume (agents.train, agents.policies); one short seeded run."""
+"""PPO training, save/load and resume (agents.training.train, agents.policies); one short seeded run."""
 
 import json
 
@@ -8,9 +8,11 @@ import yaml
 
 pytest.importorskip("stable_baselines3", reason="the 'train' extra (stable-baselines3, torch) is not installed")
 
-from agents.policies import PPOPolicy, RandomPolicy  # noqa: E402
-from agents.rollout import run_episodes, summarize  # noqa: E402
-from agents.train import load_run_config, train  # noqa: E402
+from agents.evaluation.rollout import run_episodes, summarize  # noqa: E402
+from agents.policies.reference import RandomPolicy  # noqa: E402
+from agents.policies.sb3 import PPOPolicy  # noqa: E402
+from agents.runs.run_config import load_run_config  # noqa: E402
+from agents.training.train import train  # noqa: E402
 
 TINY = "test_tiny"  # the shipped run config, by name
 SEEDS = list(range(900, 916))
@@ -93,7 +95,7 @@ def test_progress_shaping_reads_the_error_angle_the_env_reports(config):
     (Pointing: the MRP's principal angle; Burn: thrust axis vs commanded direction)."""
     import gymnasium as gym
 
-    from agents.train import _make_vec
+    from agents.training.sb3_engine import _make_vec
 
     cfg = {**load_run_config(config), "num_envs": 2}
     venv = _make_vec(cfg)
@@ -106,7 +108,7 @@ def test_progress_shaping_reads_the_error_angle_the_env_reports(config):
 
 
 def test_progress_shaping_without_an_observed_error_is_refused_before_anything_is_written(tmp_path, monkeypatch):
-    import agents.run_config as rc
+    import agents.runs.run_config as rc
 
     monkeypatch.setattr(rc, "PROGRESS_ERRORS", ("no_such_entry",))
     with pytest.raises(ValueError, match=r"reward_shaping.progress_weight: must be 0 for SloshGym/Burn-v0"):

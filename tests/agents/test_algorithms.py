@@ -13,11 +13,12 @@ import pytest
 pytest.importorskip("stable_baselines3", reason="the 'train' extra (stable-baselines3, torch) is not installed")
 pytest.importorskip("sb3_contrib", reason="the 'train' extra (sb3-contrib) is not installed")
 
-from agents.algorithms import ALGORITHMS  # noqa: E402
-from agents.policies import SB3Policy, load_policy  # noqa: E402
-from agents.rollout import run_episodes, summarize  # noqa: E402
-from agents.run_config import load_run_config, read_run_config  # noqa: E402
-from agents.train import train  # noqa: E402
+from agents.evaluation.rollout import run_episodes, summarize  # noqa: E402
+from agents.policies.factory import load_policy  # noqa: E402
+from agents.policies.sb3 import SB3Policy  # noqa: E402
+from agents.runs.algorithms import ALGORITHMS  # noqa: E402
+from agents.runs.run_config import load_run_config, read_run_config  # noqa: E402
+from agents.training.train import train  # noqa: E402
 
 STEPS = 2_048
 EVAL_SEEDS = list(range(900, 904))

@@ -1,4 +1,4 @@
-"""asymmetric_critic: the critic sees the privileged slosh entry, the actor does not (agents.asymmetric)."""
+"""asymmetric_critic: the critic sees the privileged slosh entry, the actor does not (agents.runs.asymmetric)."""
 
 import json
 from pathlib import Path
@@ -12,12 +12,13 @@ pytest.importorskip("stable_baselines3", reason="the 'train' extra (stable-basel
 import torch  # noqa: E402
 from stable_baselines3 import PPO  # noqa: E402
 
-from agents.asymmetric import AsymmetricActorCriticPolicy, privileged_components  # noqa: E402
 from agents.cli import main_evaluate  # noqa: E402
-from agents.policies import PPOPolicy  # noqa: E402
-from agents.rollout import make_batch  # noqa: E402
-from agents.run_config import load_run_config  # noqa: E402
-from agents.train import _make_vec, train  # noqa: E402
+from agents.policies.sb3 import PPOPolicy  # noqa: E402
+from agents.runs.asymmetric import AsymmetricActorCriticPolicy, privileged_components  # noqa: E402
+from agents.runs.envs import make_batch  # noqa: E402
+from agents.runs.run_config import load_run_config  # noqa: E402
+from agents.training.sb3_engine import _make_vec  # noqa: E402
+from agents.training.train import train  # noqa: E402
 
 ENV_ID = "SloshGym/ThrustSteering-v0"
 ENV_KWARGS = {"observe_slosh": True, "max_episode_steps": 30}
@@ -118,7 +119,7 @@ def test_resume_continues_an_asymmetric_run(run: Path, tmp_path: Path) -> None:
 
 def test_onnx_actor_ignores_the_privileged_components(run: Path, fresh, tmp_path: Path) -> None:
     ort = pytest.importorskip("onnxruntime", reason="the 'onnx' extra (onnx, onnxruntime) is not installed")
-    from agents.onnx_export import export_onnx, max_difference
+    from agents.policies.onnx_export import export_onnx, max_difference
 
     _, obs, hidden = fresh
     policy = PPOPolicy.load(run / "final")
@@ -146,7 +147,7 @@ def test_the_policy_needs_a_privileged_component(fresh) -> None:
 
 
 def test_the_rllib_engine_refuses_an_asymmetric_critic() -> None:
-    from agents.rllib_engine import check_rllib_config
+    from agents.training.rllib_engine import check_rllib_config
 
     with pytest.raises(ValueError, match=r"asymmetric_critic: not supported by engine rllib \(must be false\)"):
         check_rllib_config({**load_run_config("test_tiny_rllib"), "asymmetric_critic": True})

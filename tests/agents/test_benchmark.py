@@ -11,7 +11,7 @@ import pytest
 
 pytest.importorskip("rliable", reason="the 'benchmark' extra (rliable) is not installed")
 
-from agents.benchmark import load_benchmark, normalised_score, run_benchmark  # noqa: E402
+from agents.training.benchmark import load_benchmark, normalised_score, run_benchmark  # noqa: E402
 
 EASY = {"task": "pointing_easy", "max_episode_steps": 100, "max_torque": 20.0}
 

@@ -1,4 +1,4 @@
-"""The engine registry (agents.engines): train and the run-config check ask the registry, never an
+"""The engine registry (agents.runs.engines): train and the run-config check ask the registry, never an
 engine's name, so a new engine is one registry entry."""
 
 from __future__ import annotations
@@ -9,11 +9,11 @@ from typing import Any
 
 import pytest
 
-from agents import engines
-from agents.algorithms import ALGORITHMS
-from agents.engines import ENGINES, Engine
-from agents.run_config import load_run_config, read_run_config
-from agents.train import train
+from agents.runs import engines
+from agents.runs.algorithms import ALGORITHMS
+from agents.runs.engines import ENGINES, Engine
+from agents.runs.run_config import load_run_config, read_run_config
+from agents.training.train import train
 
 CALLS: list[dict[str, Any]] = []
 

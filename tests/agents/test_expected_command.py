@@ -13,8 +13,8 @@ integrate = pytest.importorskip("scipy.integrate")
 
 from stable_baselines3 import PPO  # noqa: E402
 
-from agents.expected_command import expected_clip  # noqa: E402
-from agents.policies import PPOPolicy  # noqa: E402
+from agents.policies.expected_command import expected_clip  # noqa: E402
+from agents.policies.sb3 import PPOPolicy  # noqa: E402
 from slosh_gym.envs import kernels as K  # noqa: E402
 from slosh_gym.envs.sb3 import make_sb3_vec_env  # noqa: E402
 
@@ -104,7 +104,7 @@ def test_an_unknown_deterministic_action_is_named() -> None:
 def test_the_squashed_gaussian_command_equals_its_quadrature(mean: float, std: float, high: float, offset: float,
                                                              low: float) -> None:
     """SAC's tanh-squashed Gaussian (``high`` tanh(mean + std eps)), a residual's ``offset`` added."""
-    from agents.expected_command import expected_squashed
+    from agents.policies.expected_command import expected_squashed
 
     def integrand(z: float) -> float:
         return min(max(offset + high * np.tanh(mean + std * z), low), 1.0) * np.exp(-0.5 * z * z) / np.sqrt(2 * np.pi)
@@ -122,7 +122,7 @@ def test_the_squashed_gaussian_command_equals_its_quadrature(mean: float, std: f
 def test_auto_takes_the_centre_where_the_env_echoes_throttles(env_id: str, resolved: str) -> None:
     """ThrustSteering-v0 and Burn-v1 observe their previous action and command throttles max(a, 0):
     an expected throttle (>= 0) would be echoed where training saw clipped samples (< 0 when closed)."""
-    from agents.expected_command import resolve
+    from agents.policies.expected_command import resolve
 
     env = gym.make(env_id)
     n = env.action_space.shape[0]

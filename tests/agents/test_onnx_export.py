@@ -1,4 +1,4 @@
-"""ONNX export of trained PPO policies (agents.onnx_export): same deterministic actions as SB3."""
+"""ONNX export of trained PPO policies (agents.policies.onnx_export): same deterministic actions as SB3."""
 
 from pathlib import Path
 
@@ -11,9 +11,9 @@ pytest.importorskip("onnxruntime", reason="the 'onnx' extra (onnx, onnxruntime) 
 
 import onnx  # noqa: E402
 
-from agents.evaluate import model_env  # noqa: E402
-from agents.onnx_export import export_onnx, main_export, max_difference, recorded_observations  # noqa: E402
-from agents.policies import PPOPolicy  # noqa: E402
+from agents.policies.factory import model_env  # noqa: E402
+from agents.policies.onnx_export import export_onnx, main_export, max_difference, recorded_observations  # noqa: E402
+from agents.policies.sb3 import PPOPolicy  # noqa: E402
 
 
 @pytest.mark.parametrize("name", ["pointing_ppo", "burn_ppo"])

@@ -12,9 +12,9 @@ import pytest
 pytest.importorskip("stable_baselines3")
 
 from agents.cli import main  # noqa: E402
-from agents.evaluate import evaluate  # noqa: E402
-from agents.policies import PPOPolicy  # noqa: E402
-from agents.rollout import run_episodes  # noqa: E402
+from agents.evaluation.evaluate import evaluate  # noqa: E402
+from agents.evaluation.rollout import run_episodes  # noqa: E402
+from agents.policies.sb3 import PPOPolicy  # noqa: E402
 from slosh_gym.resources import shipped_model  # noqa: E402
 
 POINTING = shipped_model("pointing_ppo")  # trained on Pointing-v0, torque actions, normalised observations

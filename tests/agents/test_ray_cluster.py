@@ -41,7 +41,7 @@ import yaml
 
 pytest.importorskip("ray", reason="needs the 'ray' extra (run .ci/ray_tests.sh)")
 
-from agents.evaluate import evaluate  # noqa: E402
+from agents.evaluation.evaluate import evaluate  # noqa: E402
 from slosh_gym.resources import read_config  # noqa: E402
 
 BIN = Path(sys.executable).parent
@@ -256,7 +256,7 @@ def test_the_benchmark_trains_its_arms_by_sweep_on_the_cluster_and_resumes_witho
 
 
 def test_sweep_refuses_an_address_nothing_answers_before_starting(tmp_path: Path) -> None:
-    from agents.sweep import run_sweep
+    from agents.training.sweep import run_sweep
 
     with pytest.raises(ValueError, match=r"--address 127\.0\.0\.1:1: no Ray cluster reachable"):
         run_sweep("test_tiny_lr", address="127.0.0.1:1", output_dir=tmp_path / "s")
@@ -264,7 +264,7 @@ def test_sweep_refuses_an_address_nothing_answers_before_starting(tmp_path: Path
 
 
 def test_no_address_starts_a_local_instance_beside_a_running_cluster(cluster: str) -> None:
-    code = ("from agents.ray_cluster import connect\n"
+    code = ("from agents.runs.ray_cluster import connect\n"
             "print(connect(None, num_cpus=1).get_runtime_context().gcs_address)\n")
     for env in ({}, {"RAY_ADDRESS": cluster}):  # neither the address file nor RAY_ADDRESS is joined
         done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=180,

@@ -20,10 +20,12 @@ import yaml
 
 pytest.importorskip("stable_baselines3")
 
-from agents.callbacks import save_model_set  # noqa: E402
-from agents.policies import load_model, load_stats  # noqa: E402
-from agents.run_config import load_run_config  # noqa: E402
-from agents.run_files import (  # noqa: E402
+from agents.policies.sb3 import load_model, load_stats  # noqa: E402
+from agents.runs.run_config import (
+    REPO,  # noqa: E402
+    load_run_config,  # noqa: E402
+)
+from agents.runs.run_files import (  # noqa: E402
     _exchange,
     check_evaluation_folder,
     check_output_folder,
@@ -33,7 +35,8 @@ from agents.run_files import (  # noqa: E402
     write_set,
     write_text,
 )
-from agents.train import REPO, train  # noqa: E402
+from agents.training.callbacks import save_model_set  # noqa: E402
+from agents.training.train import train  # noqa: E402
 from slosh_gym.resources import read_config  # noqa: E402
 
 # the tiny config at a few seconds per run: 4 sub-envs, evaluation and checkpoint every 256 steps

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 import yaml
 
-from agents.policies import load_policy
-from agents.rollout import run_episodes
-from agents.run_config import load_run_config
+from agents.evaluation.rollout import run_episodes
+from agents.policies.factory import load_policy
+from agents.runs.run_config import load_run_config
 from slosh_gym.resources import model_path
 
 HELD_OUT = list(range(50_000, 50_008))

@@ -9,11 +9,11 @@ from pathlib import Path
 import pytest
 import yaml
 
-from agents.ray_cluster import resolve_address
-from agents.rllib_engine import train_batch_size
-from agents.sweep import configurations, load_sweep, trial_configs
-from agents.sweep_table import mean_ci95, summarize_sweep
-from agents.train import load_run_config
+from agents.runs.ray_cluster import resolve_address
+from agents.runs.run_config import load_run_config
+from agents.training.rllib_engine import train_batch_size
+from agents.training.sweep import configurations, load_sweep, trial_configs
+from agents.training.sweep_table import mean_ci95, summarize_sweep
 from slosh_gym.resources import read_config
 
 SWEEP = "test_tiny_lr"  # the shipped sweep, by name

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from agents.baselines import make_baseline
+from agents.baselines.registry import make_baseline
 from slosh_gym.dynamics import layout as L
 from slosh_gym.dynamics.registry import REACTION_WHEEL
 from slosh_gym.envs import BurnEnv, PointingEnv

@@ -13,9 +13,10 @@ from gymnasium.utils.env_checker import check_env
 from scipy.spatial.transform import Rotation
 
 import slosh_gym  # noqa: F401  (registers the environments)
-from agents.baselines import load_gains, make_baseline
-from agents.manoeuvres import programme_metrics
-from agents.rollout import run_episodes
+from agents.baselines.mrp import load_gains
+from agents.baselines.registry import make_baseline
+from agents.evaluation.manoeuvres import programme_metrics
+from agents.evaluation.rollout import run_episodes
 from slosh_gym.dynamics import layout as L
 from slosh_gym.envs import PitchProgramEnv
 from tests.helpers import NO_RANDOMIZATION, STILL, dcm

@@ -23,7 +23,7 @@ def _com(env) -> np.ndarray:
 
 
 def _baselines_throttles(env, action: np.ndarray) -> np.ndarray:
-    """What agents.baselines computes for the torque action * scale about the current CoM."""
+    """What agents.baselines.mrp computes for the torque action * scale about the current CoM."""
     m = env.unwrapped.model
     thrusters = [m.spacecraft_config.thrusters[k] for k in m.agent_thr]
     W = rcs_torque_matrix(thrusters, _com(env))
@@ -47,7 +47,7 @@ def test_the_torque_fraction_must_be_a_share(fraction) -> None:
 
 
 def test_v1_steps_as_v0_with_the_baselines_allocation_of_its_torque_bit_for_bit() -> None:
-    """Same seed, same draws: v1 commanded torques, v0 the throttles agents.baselines allocates for
+    """Same seed, same draws: v1 commanded torques, v0 the throttles agents.baselines.mrp allocates for
     them. Both run the same compiled allocator on the same CoM, so the throttles and the states
     (propellant, slosh, attitude) are equal bit for bit over 60 steps (measured: 0 difference)."""
     rng = np.random.default_rng(5)
@@ -120,7 +120,7 @@ def test_burn_v2_is_burn_v1_with_the_torque_allocated_and_the_baseline_flies_bot
     (measured after 100 steps: 3.3e-6 relative at most over the state, 2.7e-8 absolute)."""
     import dataclasses
 
-    from agents.policies import load_policy
+    from agents.policies.factory import load_policy
 
     v1, v2 = gym.make("SloshGym/Burn-v1"), gym.make("SloshGym/Burn-v2")
     t1, t2 = v1.unwrapped.task, v2.unwrapped.task

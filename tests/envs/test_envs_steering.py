@@ -11,7 +11,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import slosh_gym  # noqa: F401  (registers the environments)
-from agents.manoeuvres import manoeuvre_metrics
+from agents.evaluation.manoeuvres import manoeuvre_metrics
 from slosh_gym.dynamics import layout as L
 from slosh_gym.envs import ThrustSteeringEnv
 from slosh_gym.envs.sb3 import make_sb3_vec_env

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from agents.baselines import make_baseline
+from agents.baselines.registry import make_baseline
 from slosh_gym.config import load_spacecraft_config
 from slosh_gym.envs import PointingEnv
 from tests.helpers import NO_RANDOMIZATION, relative_drift

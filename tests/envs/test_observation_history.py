@@ -1,4 +1,4 @@
-"""observation_history: the policy sees its last k decisions' observations (agents.train, agents.policies)."""
+"""observation_history: the policy sees its last k decisions' observations (agents.training.train, agents.policies)."""
 
 import json
 from pathlib import Path
@@ -12,10 +12,11 @@ pytest.importorskip("stable_baselines3", reason="the 'train' extra (stable-basel
 from stable_baselines3 import PPO  # noqa: E402
 
 from agents.cli import main_evaluate  # noqa: E402
-from agents.policies import PPOPolicy  # noqa: E402
-from agents.rollout import make_batch  # noqa: E402
-from agents.run_config import load_run_config  # noqa: E402
-from agents.train import _make_vec, train  # noqa: E402
+from agents.policies.sb3 import PPOPolicy  # noqa: E402
+from agents.runs.envs import make_batch  # noqa: E402
+from agents.runs.run_config import load_run_config  # noqa: E402
+from agents.training.sb3_engine import _make_vec  # noqa: E402
+from agents.training.train import train  # noqa: E402
 
 HISTORY, REPEAT = 3, 2
 STEERING = {"env_id": "SloshGym/ThrustSteering-v0", "env_kwargs": {"max_episode_steps": 24}, "num_envs": 1,
@@ -72,7 +73,7 @@ def test_policy_inputs_are_the_stack_vecframestack_trained_on() -> None:
 def test_the_periodic_evaluation_feeds_the_stack(run: Path) -> None:
     """The evaluation during training scores best/ as the stacked policy flies: its recorded mean
     return is what PPOPolicy (which rebuilds the stack) gets on the same seeds."""
-    from agents.rollout import run_episodes
+    from agents.evaluation.rollout import run_episodes
 
     rows = (run / "evaluations.csv").read_text().splitlines()
     recorded = json.loads((run / "best" / "eval.json").read_text())
@@ -113,7 +114,7 @@ def test_onnx_export_takes_the_stacked_input_and_says_so(run: Path, tmp_path: Pa
     pytest.importorskip("onnxruntime", reason="the 'onnx' extra (onnx, onnxruntime) is not installed")
     import onnx
 
-    from agents.onnx_export import export_onnx, main_export, max_difference, recorded_observations
+    from agents.policies.onnx_export import export_onnx, main_export, max_difference, recorded_observations
 
     path = export_onnx(run / "final", tmp_path / "h.onnx")
     props = {p.key: p.value for p in onnx.load(str(path)).metadata_props}
@@ -133,7 +134,7 @@ def test_observation_history_must_be_a_whole_number_of_at_least_one(value: Any) 
 
 
 def test_the_rllib_engine_refuses_a_history() -> None:
-    from agents.rllib_engine import check_rllib_config
+    from agents.training.rllib_engine import check_rllib_config
 
     cfg = load_run_config("test_tiny_rllib")
     check_rllib_config(cfg)

@@ -1,24 +1,6 @@
-"""One policy interface for trained models (``agents.algorithms``) and classical baselines.
-
-A policy maps a batch of observations to a batch of actions::
-
-    action = policy.act(obs, env)     # obs: (n, obs_dim) float32; action: (n, act_dim) in [-1, 1]
-
-``env`` is the native vector env (``slosh_gym.envs.vector.SloshVectorEnv``) the observations
-came from, or a single env (then ``obs`` has shape (obs_dim,) and one action comes back).
-Trained policies only use ``obs`` (and the env's ``command_floor``, and a residual's baseline what
-that baseline reads); baselines may read the env's configuration (``env.task``,
-``env.model``) and, if they say so, its true state.
-
-``load_policy(spec)`` builds one from a string:
-
-- ``"baseline:mrp_pd"`` / ``"baseline:mrp_pd_thrusters"`` (optional ``@gains.yaml``): the MRP
-  PD baseline (``agents.baselines``);
-- a model folder (a run's ``best/``), a ``.zip`` saved by ``agents.train`` with its
-  ``vecnormalize*.pkl`` beside it, or the name of a shipped model (``pointing_ppo``, ``burn_ppo``:
-  ``slosh_gym/models/``);
-- a model folder of the rllib engine (``rl_module/`` inside, ``agents.rllib_policy``);
-- ``"random"``, ``"zero"``: uniform random actions, the action that commands nothing.
+"""Policies of models trained by the sb3 engine (``agents.runs.algorithms``: PPO, RecurrentPPO,
+SAC, TD3): ``SB3Policy`` and the files of a model (its zip, its VecNormalize statistics, its run's
+``config.yaml``).
 """
 
 from __future__ import annotations
@@ -30,57 +12,17 @@ from typing import Any
 
 import numpy as np
 
-from agents.expected_command import command, command_floor, resolve
+from agents.baselines.registry import baseline_from_spec
+from agents.policies.expected_command import command, command_floor, resolve
+from agents.policies.interface import Policy
 
 # how a deterministic action is made: the expected physical command, the clipped mean, or the
-# expected command unless the env echoes throttles in its observation (agents.expected_command.resolve)
+# expected command unless the env echoes throttles in its observation (agents.policies.expected_command.resolve)
 DETERMINISTIC_ACTIONS = ("auto", "expected", "mean")
 
-
-class Policy:
-    """Base class: ``act(obs, env) -> action``; ``reset(env)`` at the start of a batch of episodes;
-    ``check_env(env, env_id)`` before the first episode (raises ``ValueError`` if the policy
-    cannot drive that env)."""
-
-    name = "policy"
-
-    def reset(self, env: Any) -> None:  # noqa: B027 - optional hook
-        pass
-
-    def check_env(self, env: Any, env_id: str) -> None:  # noqa: B027 - optional hook
-        pass
-
-    def act(self, obs: np.ndarray, env: Any) -> np.ndarray:
-        raise NotImplementedError
-
-
-class RandomPolicy(Policy):
-    """Uniform random actions in the action space (a reference point for returns)."""
-
-    name = "random"
-
-    def __init__(self, seed: int = 0) -> None:
-        self.rng = np.random.default_rng(seed)
-
-    def act(self, obs: np.ndarray, env: Any) -> np.ndarray:
-        space = env.single_action_space if hasattr(env, "single_action_space") else env.action_space
-        shape = (obs.shape[0], *space.shape) if obs.ndim == 2 else space.shape
-        return self.rng.uniform(-1.0, 1.0, shape).astype(np.float32)
-
-
-class ZeroPolicy(Policy):
-    """The action that commands nothing: zero torques and wheel torques, every throttle closed
-    (the task's thruster mapping of 0); the engine of a thrust task still burns. The benchmark's
-    score 0 (``agents.benchmark``)."""
-
-    name = "zero"
-
-    def act(self, obs: np.ndarray, env: Any) -> np.ndarray:
-        table = getattr(env, "unwrapped", env).model.action
-        action = np.zeros(table.size, dtype=np.float32)
-        if "throttles" in table.names:
-            table.write(action, "throttles", table.action_of("throttles", 0.0))
-        return np.tile(action, (np.shape(obs)[0], 1)) if np.ndim(obs) == 2 else action
+# a residual policy's action bound: twice the env's, so that the algorithm's own clipping is exact
+# (``agents.training.residual``)
+RESIDUAL_BOUND = 2.0
 
 
 def _normalize_obs(stats: Any, obs: np.ndarray) -> np.ndarray:
@@ -123,8 +65,8 @@ def run_config_of(model_path: Path) -> tuple[Path, dict[str, Any]] | None:
 def trained_for(model_path: Path) -> TrainedFor | None:
     """The training setup of a model (None without a run config); ``ValueError`` naming the
     config file if it is not a valid run config."""
-    from agents.rollout import make_batch
-    from agents.run_config import load_run_config
+    from agents.runs.envs import make_batch
+    from agents.runs.run_config import load_run_config
 
     found = run_config_of(model_path)
     if found is None:
@@ -141,9 +83,9 @@ def trained_for(model_path: Path) -> TrainedFor | None:
 
 
 def load_model(zip_path: Path, algorithm: str = "ppo", **kwargs: Any) -> Any:
-    """The saved model of ``algorithm`` (``agents.algorithms``) with a ``ValueError`` naming the
+    """The saved model of ``algorithm`` (``agents.runs.algorithms``) with a ``ValueError`` naming the
     file when it is not a loadable model."""
-    from agents.algorithms import ALGORITHMS
+    from agents.runs.algorithms import ALGORITHMS
 
     return ALGORITHMS[algorithm].load(zip_path, **kwargs)
 
@@ -171,18 +113,18 @@ def _same_box(a: Any, b: Any) -> bool:
 
 
 class SB3Policy(Policy):
-    """A stable-baselines3 model (PPO, RecurrentPPO, SAC, TD3: ``agents.algorithms``) plus its
+    """A stable-baselines3 model (PPO, RecurrentPPO, SAC, TD3: ``agents.runs.algorithms``) plus its
     VecNormalize statistics; deterministic actions unless ``deterministic=False`` (then samples,
     clipped to [-1, 1]).
 
     The deterministic action commands the policy's expected physical command, the mean over its
-    action distribution of what the env makes of a clipped sample (``agents.expected_command``;
+    action distribution of what the env makes of a clipped sample (``agents.policies.expected_command``;
     the env's ``command_floor`` says which components are throttles that only open above 0);
     ``deterministic_action="mean"`` gives the distribution's centre clipped to [-1, 1] instead
     (biased wherever the distribution reaches a bound); ``"auto"`` (the default) the expected
     command, except on an env that observes its previous action with throttle components, where the
     expected throttle would be echoed back outside what training saw (then the centre). A
-    ``residual`` baseline's action is added to every step's command (``agents.residual``).
+    ``residual`` baseline's action is added to every step's command (``agents.training.residual``).
 
     ``observation_history`` k > 1: the model's input is the observations of the last k decisions
     (``model_input``). ``trained`` (read by ``load`` from the run's config.yaml, with
@@ -193,7 +135,7 @@ class SB3Policy(Policy):
                  action_repeat: int = 1, trained: TrainedFor | None = None, observation_history: int = 1,
                  deterministic_action: str = "auto", algorithm: str = "ppo", residual: Policy | None = None
                  ) -> None:
-        from agents.algorithms import algorithm as algorithm_entry
+        from agents.runs.algorithms import algorithm as algorithm_entry
 
         if deterministic_action not in DETERMINISTIC_ACTIONS:
             raise ValueError(f"deterministic_action: must be one of {list(DETERMINISTIC_ACTIONS)} "
@@ -209,7 +151,7 @@ class SB3Policy(Policy):
         self.observation_history = int(observation_history)
         self.trained = trained
         self.last_input: np.ndarray | None = None  # the model's input at the latest decision (not normalised)
-        self._decision: Any = None  # the held decision (agents.algorithms.Decision)
+        self._decision: Any = None  # the held decision (agents.runs.algorithms.Decision)
         self._count = 0
         self._history: Any = None  # SB3 StackedObservations of the current episodes
         self._state: dict[str, Any] = {}  # a recurrent policy's LSTM state
@@ -252,7 +194,7 @@ class SB3Policy(Policy):
             if tuple(n_stats) != tuple(n_model):
                 raise ValueError(f"{stats_path}: statistics for observations of shape {tuple(n_stats)}, the model "
                                  f"{zip_path} takes {tuple(n_model)}")
-        residual = load_policy(trained.residual) if trained is not None and trained.residual else None
+        residual = baseline_from_spec(trained.residual) if trained is not None and trained.residual else None
         if deterministic_action is None:
             deterministic_action = trained.deterministic_action if trained is not None else "auto"
         return cls(model, stats, name=name or algorithm, deterministic=deterministic,
@@ -291,12 +233,10 @@ class SB3Policy(Policy):
 
     def action_space_for(self, env_space: Any) -> Any:
         """The model's action space for an env with ``env_space``: that space, or with a residual
-        its bounds times ``agents.residual.RESIDUAL_BOUND``."""
+        its bounds times ``RESIDUAL_BOUND``."""
         if self.residual is None:
             return env_space
         from gymnasium import spaces
-
-        from agents.residual import RESIDUAL_BOUND
 
         return spaces.Box(RESIDUAL_BOUND * env_space.low, RESIDUAL_BOUND * env_space.high, env_space.shape,
                           env_space.dtype)
@@ -328,20 +268,20 @@ class SB3Policy(Policy):
         return _normalize_obs(self.vecnormalize, np.asarray(obs, dtype=np.float32))
 
     def decide(self, model_input: np.ndarray) -> Any:
-        """The model's decision (``agents.algorithms.Decision``, batched) for a (not normalised)
+        """The model's decision (``agents.runs.algorithms.Decision``, batched) for a (not normalised)
         model input, batched or single."""
-        from agents.algorithms import decide
+        from agents.runs.algorithms import decide
 
         batch = self.normalize(np.atleast_2d(model_input))
         return decide(self.algorithm, self.model, batch, self.deterministic, self._state)
 
     def deterministic_mode(self, env: Any) -> str:
         """``expected`` or ``mean``: this policy's ``deterministic_action`` for ``env`` (``auto``
-        resolved by ``agents.expected_command.resolve``)."""
+        resolved by ``agents.policies.expected_command.resolve``)."""
         return resolve(self.deterministic_action, env, self.model.action_space.shape[0])
 
     def command(self, decision: Any, floor: np.ndarray, mode: str, offset: np.ndarray | float = 0.0) -> np.ndarray:
-        """The env action (batched, float32) of a decision (``agents.expected_command.command``;
+        """The env action (batched, float32) of a decision (``agents.policies.expected_command.command``;
         ``mode`` from ``deterministic_mode``)."""
         return command(decision, offset, floor, expected=mode == "expected")
 
@@ -388,21 +328,3 @@ def resolve_model_files(path: str | Path) -> tuple[Path, Path | None]:
         candidates.insert(0, p.with_name(f"{prefix}_vecnormalize_{steps}_steps.pkl"))
     stats = next((c for c in candidates if c.exists()), None)
     return p, stats
-
-
-def load_policy(spec: str, env_id: str | None = None) -> Policy:
-    """A policy from a spec string (see the module docstring)."""
-    if spec.startswith("baseline:"):
-        from agents.baselines import make_baseline
-
-        name, _, gains = spec[len("baseline:"):].partition("@")
-        return make_baseline(name, gains or None)
-    if spec == "random":
-        return RandomPolicy()
-    if spec == "zero":
-        return ZeroPolicy()
-    from agents.rllib_policy import RLlibPolicy, is_rllib_model
-
-    if is_rllib_model(spec):
-        return RLlibPolicy.load(spec)
-    return PPOPolicy.load(spec, name=Path(spec).stem if Path(spec).suffix == ".zip" else Path(spec).name)

@@ -8,7 +8,7 @@ as ``ppo.learning_rate``, ``ppo.net_arch``, ``env_kwargs.reward``), the seeds an
 evaluation that scores each trial. A configuration is one point of the search (every grid
 point, or one of ``num_samples`` random draws made up front from ``search_seed``); each
 (configuration, seed) pair is one Tune trial, one training run of either engine. A trial
-trains in its node-local working folder, evaluates its best policy (``agents.evaluate``, into
+trains in its node-local working folder, evaluates its best policy (``agents.evaluation.evaluate``, into
 ``result.json``) and reports the metrics to the driver with its whole run folder as a Tune
 checkpoint, so Tune's storage keeps it (``--storage``: a local path, a filesystem every node
 mounts, or cloud storage such as ``s3://bucket/sweeps``; default: ``DIR``). Nothing is read
@@ -22,7 +22,7 @@ back from a worker's disk: the tables come from what the trials reported. Output
     STORAGE/tune/          Tune's experiment state (for --resume) and each trial's run folder,
                            <trial>/checkpoint_000000/ (config, models, evaluations, result.json)
 
-Before any trial starts: every trial config is built and checked (``agents.run_config``:
+Before any trial starts: every trial config is built and checked (``agents.runs.run_config``:
 schema, engine, the env built once), ``--address`` answers, and every node of the cluster
 writes a probe into the storage that the driver then reads back, reporting its slosh_gym
 version, so storage private to a node and nodes with another version are refused by name. A
@@ -45,9 +45,9 @@ from typing import Any
 import numpy as np
 import yaml
 
-from agents.engines import ENGINES
-from agents.ray_cluster import connect, import_ray, resolve_address
-from agents.sweep_table import METRICS, summarize_sweep, write_tables
+from agents.runs.engines import ENGINES
+from agents.runs.ray_cluster import connect, import_ray, resolve_address
+from agents.training.sweep_table import METRICS, summarize_sweep, write_tables
 from slosh_gym.resources import read_config
 
 SWEEP_DEFAULTS: dict[str, Any] = {
@@ -149,8 +149,8 @@ def set_field(cfg: dict[str, Any], field: str, value: Any) -> None:
 
 def trial_configs(sweep: dict[str, Any], out: Path) -> list[dict[str, Any]]:
     """Every trial: {"config_id", "seed", "fields", "run_config"}, each run config complete and
-    checked (``agents.run_config.load_run_config``)."""
-    from agents.run_config import deep_merge, load_run_config
+    checked (``agents.runs.run_config.load_run_config``)."""
+    from agents.runs.run_config import deep_merge, load_run_config
 
     base = load_run_config(sweep["base"])
     base = load_run_config(deep_merge(strip_meta(base), sweep["overrides"] or {}))
@@ -179,8 +179,8 @@ def run_trial(config: dict[str, Any]) -> None:
     copies it into the storage)."""
     from ray import tune
 
-    from agents.evaluate import evaluate
-    from agents.train import train
+    from agents.evaluation.evaluate import evaluate
+    from agents.training.train import train
 
     trial = config["trial"]
     out = Path(tune.get_context().get_trial_dir()) / "run"  # on this node's disk

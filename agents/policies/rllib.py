@@ -2,7 +2,7 @@
 
 ``slosh-gym evaluate runs/x/best`` loads it like a PPO model folder; actions are deterministic:
 the expected command of its Gaussian (mean and log std, RLlib's diagonal Gaussian inputs) within
-the action bounds, as for ``PPOPolicy`` (``agents.expected_command``). Loading needs the ``ray``
+the action bounds, as for ``PPOPolicy`` (``agents.policies.expected_command``). Loading needs the ``ray``
 extra, not a running Ray.
 """
 
@@ -13,8 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from agents.expected_command import command_floor, expected_clip
-from agents.policies import Policy
+from agents.policies.expected_command import command_floor, expected_clip
+from agents.policies.interface import Policy
 
 RLLIB_MODULE_DIR = "rl_module"
 
@@ -34,7 +34,7 @@ class RLlibPolicy(Policy):
     @classmethod
     def load(cls, path: str | Path, name: str | None = None) -> RLlibPolicy:
         """From a model folder holding ``rl_module/`` (the engine's ``best/`` or ``final/``)."""
-        from agents.ray_cluster import import_ray
+        from agents.runs.ray_cluster import import_ray
 
         import_ray()
         from ray.rllib.core.rl_module.rl_module import RLModule

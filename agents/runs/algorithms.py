@@ -4,7 +4,7 @@
 Each entry says where its class lives, its hyperparameter section in the run config, how a
 model is built from a checked config, and what its policy's action distribution is, so that a
 deterministic action can command the distribution's expected physical command
-(``agents.expected_command``):
+(``agents.policies.expected_command``):
 
 =================  ==============  ===========  ===================================================
 algorithm          engine(s)       section      action distribution (deterministic action)
@@ -17,7 +17,7 @@ algorithm          engine(s)       section      action distribution (determinist
                                                 noise is not the policy)
 =================  ==============  ===========  ===================================================
 
-Any of them can be residual (``residual.baseline``, ``agents.residual``): its action is added to a
+Any of them can be residual (``residual.baseline``, ``agents.training.residual``): its action is added to a
 classical baseline's before the env clips the sum.
 """
 
@@ -93,7 +93,7 @@ def _ppo_kwargs(cfg: dict[str, Any], venv: Any, out: Path, verbose: int) -> dict
     policy_kwargs: dict[str, Any] = {"net_arch": list(pp["net_arch"]), "activation_fn": _activation(pp["activation"]),
                                      "log_std_init": pp["log_std_init"]}
     if cfg["asymmetric_critic"]:
-        from agents.asymmetric import privileged_components
+        from agents.runs.asymmetric import privileged_components
 
         layout = venv.get_attr("model")[0].observation
         policy_kwargs["privileged"] = privileged_components(layout, int(cfg["observation_history"]))
@@ -109,7 +109,7 @@ def _build_ppo(cfg: dict[str, Any], venv: Any, out: Path, verbose: int) -> Any:
 
     policy: Any = "MlpPolicy"
     if cfg["asymmetric_critic"]:
-        from agents.asymmetric import AsymmetricActorCriticPolicy
+        from agents.runs.asymmetric import AsymmetricActorCriticPolicy
 
         policy = AsymmetricActorCriticPolicy
     return PPO(policy, venv, **_ppo_kwargs(cfg, venv, out, verbose))

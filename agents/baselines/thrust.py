@@ -1,6 +1,6 @@
 """The thrust tasks' strongest classical baseline: MRP-PD + main-engine torque feed-forward +
 ZV/ZVD input shaping at the slosh frequency + rate feed-forward of the guidance's commanded
-rate + RCS allocation (``agents.baselines``).
+rate + RCS allocation (``agents.baselines.mrp``).
 
 Feed-forward: the engine's torque about the centre of mass, computed from the observed fuel
 state (``fuel``: each tank's fill fraction) with the nominal spacecraft (slosh masses at rest
@@ -35,8 +35,8 @@ from typing import Any
 
 import numpy as np
 
-from agents.baselines import MRPFeedback, axis_error_mrp
-from agents.shaping import impulses, pendulum_frequency
+from agents.baselines.mrp import MRPFeedback, axis_error_mrp
+from agents.baselines.shaping import impulses, pendulum_frequency
 from slosh_gym.dynamics.equations import mass_properties
 
 

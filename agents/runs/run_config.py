@@ -16,8 +16,9 @@ from collections.abc import Callable, Collection, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from agents.algorithms import ALGORITHMS
-from agents.engines import ENGINES
+from agents.baselines.registry import baseline_from_spec
+from agents.runs.algorithms import ALGORITHMS
+from agents.runs.engines import ENGINES
 from slosh_gym.checks import (
     check_bool,
     check_int,
@@ -35,17 +36,17 @@ from slosh_gym.resources import read_config
 if TYPE_CHECKING:
     from slosh_gym.envs.observation import ObservationLayout
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]  # the source tree: agents/runs/ is two levels down
 
 DEFAULTS: dict[str, Any] = {
-    "engine": "sb3",  # sb3 (stable-baselines3, agents.train) | rllib (RLlib PPO on Ray, agents.rllib_engine)
-    # ppo | recurrent_ppo | sac | td3 (agents.algorithms; rllib: ppo); hyperparameters in its section below
+    "engine": "sb3",  # sb3 (stable-baselines3, agents.training.sb3_engine) | rllib (RLlib PPO on Ray, agents.training.rllib_engine)
+    # ppo | recurrent_ppo | sac | td3 (agents.runs.algorithms; rllib: ppo); hyperparameters in its section below
     "algorithm": "ppo",
     # residual.baseline: a baseline spec (baseline:NAME[@GAINS]) whose action the learned one is added to
-    # (agents.residual); null: the learned action alone
+    # (agents.training.residual); null: the learned action alone
     "residual": {"baseline": None},
     # the deterministic action of evaluations: expected (the expected physical command of the action
-    # distribution, agents.expected_command) | mean (its centre, clipped) | auto (expected, unless the env
+    # distribution, agents.policies.expected_command) | mean (its centre, clipped) | auto (expected, unless the env
     # observes its previous action with throttle components: mean); a model whose config.yaml predates this
     # key is evaluated with mean, as it was when its figures were measured
     "deterministic_action": "auto",
@@ -57,13 +58,13 @@ DEFAULTS: dict[str, Any] = {
     "output_dir": "runs/pointing_ppo",
     "torch_threads": 1,
     # the policy decides every action_repeat env steps and holds its action in between
-    # (agents.train.ActionRepeat; PPOPolicy reads it back from the model's config.yaml)
+    # (agents.training.sb3_engine.ActionRepeat; PPOPolicy reads it back from the model's config.yaml)
     "action_repeat": 1,
     # the policy sees the observations of its last k decisions, oldest first (SB3 VecFrameStack in
     # training, zeros before the episode's first; PPOPolicy rebuilds the same stack at evaluation)
     "observation_history": 1,
     # the critic also sees the privileged observation entries (env_kwargs observe_slosh: true), the actor
-    # does not (agents.asymmetric.AsymmetricActorCriticPolicy)
+    # does not (agents.runs.asymmetric.AsymmetricActorCriticPolicy)
     "asymmetric_critic": False,
     "normalize": {"obs": True, "reward": True, "clip_obs": 10.0, "clip_reward": 10.0},
     "ppo": {
@@ -94,7 +95,7 @@ DEFAULTS: dict[str, Any] = {
             "learning_starts": 10_000, "batch_size": 256, "tau": 0.005, "gamma": 0.995, "train_freq": 1,
             "gradient_steps": 1, "policy_delay": 2, "target_policy_noise": 0.2, "target_noise_clip": 0.5,
             "action_noise_std": 0.1, "net_arch": [400, 300]},
-    # extra training-only reward terms (agents.train.ShapedReward); evaluation reports the env's
+    # extra training-only reward terms (agents.training.sb3_engine.ShapedReward); evaluation reports the env's
     # own metrics. precision_weight * exp(-error/error_scale_deg - rate/rate_scale_deg_s) per step, plus
     # progress_weight * (error before - error after the step) [rad] (potential-based; the env must observe
     # attitude_error or commanded_direction)
@@ -166,12 +167,10 @@ def _number_text(path: str, text: str, value: Any) -> float:
 
 
 def _baseline_spec(path: str, value: Any) -> str:
-    from agents.policies import load_policy
-
     if not isinstance(value, str) or not value.startswith("baseline:"):
         raise field_error(path, "must be a baseline spec 'baseline:NAME[@GAINS]' or null", value)
     try:
-        load_policy(value)
+        baseline_from_spec(value)
     except (ValueError, FileNotFoundError) as exc:
         raise ValueError(f"{path}: {exc}") from None
     return value
@@ -255,7 +254,7 @@ def _check_section(path: str, data: Any, schema: Mapping[str, Any], optional: se
 def _check_env(path: str, env_id: str, env_kwargs: dict[str, Any]) -> ObservationLayout:
     """Build the env once (one sub-env) so that a bad kwarg fails now, naming ``path``; its
     observation layout."""
-    from agents.rollout import make_batch
+    from agents.runs.envs import make_batch
 
     try:
         batch = make_batch(env_id, 1, env_kwargs, where=path)
@@ -267,7 +266,7 @@ def _check_env(path: str, env_id: str, env_kwargs: dict[str, Any]) -> Observatio
     return observed
 
 
-# observation entries that the progress shaping can read the error angle from (agents.train)
+# observation entries that the progress shaping can read the error angle from (agents.training.sb3_engine)
 PROGRESS_ERRORS = ("attitude_error", "commanded_direction")
 
 

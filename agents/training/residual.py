@@ -7,7 +7,7 @@ acting on every env step from the raw observation and the true state it is allow
 network that outputs zero therefore starts at the baseline's performance. The doubled bound makes
 the algorithm's own clipping to its action space exact: for a baseline action b in [-1, 1],
 ``clip(b + clip(a, -2, 2), lo, 1) == clip(b + a, lo, 1)`` for lo in {-1, 0}, so the expected
-command of a Gaussian residual is ``expected_clip(b + mean, std, floor)`` (``agents.expected_command``).
+command of a Gaussian residual is ``expected_clip(b + mean, std, floor)`` (``agents.policies.expected_command``).
 
 Evaluation (``agents.policies.SB3Policy``) adds the same baseline's action to every decision's
 command, each env step, as training did.
@@ -30,7 +30,7 @@ def residual_vec_env(venv: Any, spec: str) -> Any:
     from gymnasium import spaces
     from stable_baselines3.common.vec_env import VecEnvWrapper
 
-    from agents.policies import load_policy
+    from agents.policies.factory import load_policy
 
     baseline = load_policy(spec)
 

@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from agents.baselines import MRPFeedback
+from agents.baselines.mrp import MRPFeedback
 from slosh_gym.allocation import allocate, rcs_force_matrix, rcs_torque_matrix
 
 

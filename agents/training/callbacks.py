@@ -2,7 +2,7 @@
 
 ``PeriodicEval`` runs the seeded deterministic evaluation every ``eval.freq`` steps, appends
 its row to the run's records and keeps the best model; ``PeriodicCheckpoint`` saves a
-checkpoint every ``checkpoint_freq`` steps. Every save goes through ``agents.run_files``
+checkpoint every ``checkpoint_freq`` steps. Every save goes through ``agents.runs.run_files``
 (temporary names, then renamed into place: all or nothing).
 """
 
@@ -16,9 +16,10 @@ from typing import Any
 
 from stable_baselines3.common.callbacks import BaseCallback
 
-from agents.policies import SB3Policy, load_policy
-from agents.rollout import run_episodes, summarize
-from agents.run_files import RunFolder, write_pair, write_set
+from agents.evaluation.rollout import run_episodes, summarize
+from agents.policies.factory import load_policy
+from agents.policies.sb3 import SB3Policy
+from agents.runs.run_files import RunFolder, write_pair, write_set
 
 EVAL_COLUMNS = ("success_rate", "mean_return", "mean_final_error_deg", "median_final_error_deg",
                 "mean_final_rate_deg_s", "mean_propellant_used_kg")

@@ -39,24 +39,22 @@ Gains live in ``configs/baselines/*.yaml``; ``mrp_pd.yaml`` holds the defaults t
 
 from __future__ import annotations
 
-import importlib
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from agents.policies import Policy
 from slosh_gym.allocation import allocate, propellant_rates, rcs_torque_matrix
 from slosh_gym.resources import read_config
 
 DEFAULT_GAINS = {"K": 120.0, "P": 350.0, "max_torque": None, "gyroscopic": True, "thrusters": False,
                  "thruster_max_torque": None,
-                 # thrust tasks (agents.thrust_baseline): engine torque feed-forward, input shaping
+                 # thrust tasks (agents.baselines.thrust): engine torque feed-forward, input shaping
                  "feedforward": False, "shaper": "none", "shaper_frequency_scale": 1.0,
                  "rate_feedforward": True,  # track the guidance's commanded rate where the task observes it
-                 # Pointing (agents.slew): rate-limited eigenaxis slew, bang-coast-bang
+                 # Pointing (agents.baselines.slew): rate-limited eigenaxis slew, bang-coast-bang
                  "slew_rate_deg_s": None, "slew_accel_fraction": 0.5,
-                 # SpinNutation (agents.nutation): phase window about b2, deadband on the nutation estimate
+                 # SpinNutation (agents.baselines.nutation): phase window about b2, deadband on the nutation estimate
                  "anc_window_deg": 30.0, "anc_on_deg": 0.3, "anc_off_deg": 0.1}
 
 
@@ -83,8 +81,9 @@ def axis_error_mrp(d: np.ndarray, a: np.ndarray) -> np.ndarray:
     return unit * np.tan(angle / 4.0)[:, None]
 
 
-class MRPFeedback(Policy):
-    """MRP PD with gyroscopic compensation; torque actuation or RCS allocation (see module doc)."""
+class MRPFeedback:
+    """MRP PD with gyroscopic compensation; torque actuation or RCS allocation (see module doc); an
+    ``agents.policies.interface.Policy``."""
 
     def __init__(self, gains: dict[str, Any] | None = None, name: str | None = None) -> None:
         self.gains = load_gains(gains if gains is not None else None)
@@ -113,6 +112,9 @@ class MRPFeedback(Policy):
         self.spin_axes = np.array([w.spin_axis for w in wheels], dtype=float).reshape(-1, 3).T  # G, (3, n)
         self.spin_inertia = np.array([w.spin_inertia for w in wheels], dtype=float)
         self._env_key = id(base)
+
+    def check_env(self, env: Any, env_id: str) -> None:
+        """Any slosh_gym env: the baseline reads the env's action table and configuration at ``reset``."""
 
     def episode_steps(self) -> np.ndarray:
         """Env steps since each sub-env's (or the single env's) reset."""
@@ -198,25 +200,3 @@ class MRPFeedback(Policy):
             L = self.torque(o, limit)
             table.write(action, "torque_B", np.clip(table.action_of("torque_B", L), -1.0, 1.0))
         return action[0] if single else action
-
-
-# baseline name -> (module, class, gains it forces); gains default to the shipped set of that name
-BASELINES: dict[str, tuple[str, str, dict[str, Any]]] = {
-    "mrp_pd": ("agents.baselines", "MRPFeedback", {}),
-    "mrp_pd_thrusters": ("agents.baselines", "MRPFeedback", {"thrusters": True}),
-    "mrp_pd_ff": ("agents.thrust_baseline", "ShapedThrustBaseline", {"feedforward": True, "shaper": "none"}),
-    "mrp_pd_ff_zv": ("agents.thrust_baseline", "ShapedThrustBaseline", {"feedforward": True, "shaper": "zv"}),
-    "mrp_pd_ff_zvd": ("agents.thrust_baseline", "ShapedThrustBaseline", {"feedforward": True, "shaper": "zvd"}),
-    "eigenaxis_slew": ("agents.slew", "EigenaxisSlew", {}),
-    "anc": ("agents.nutation", "NutationControl", {}),
-}
-
-
-def make_baseline(name: str = "mrp_pd", gains: str | Path | dict[str, Any] | None = None) -> MRPFeedback:
-    """A baseline of ``BASELINES`` by name; gains from a YAML path, a shipped gain set's name or a
-    dict (default: the shipped gain set of that name, configs/baselines/<name>.yaml)."""
-    if name not in BASELINES:
-        raise ValueError(f"baseline: must be one of {sorted(BASELINES)} (got {name!r})")
-    module, cls, forced = BASELINES[name]
-    g = {**load_gains(gains if gains is not None else name), **forced}
-    return getattr(importlib.import_module(module), cls)(g, name=name)

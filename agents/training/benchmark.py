@@ -3,7 +3,7 @@
     slosh-gym benchmark BENCHMARK.yaml|NAME [--output DIR] [--address auto|HOST:PORT] [--no-train]
 
 A benchmark file (``configs/benchmarks/test_tiny_benchmark.yaml`` documents every
-field) lists tasks. Each task names the sweep that trains its arms (``agents.sweep``: a base run
+field) lists tasks. Each task names the sweep that trains its arms (``agents.training.sweep``: a base run
 config, a grid over fields such as ``algorithm`` and ``residual.baseline``, the training seeds),
 or lists already trained ``arms`` (label -> one policy spec per training seed), and names its
 ``reference``, the strongest classical baseline. Training runs through the sweep machinery, so
@@ -14,7 +14,7 @@ Every arm's ``best/`` policy of each training seed, the zero-action policy (``ze
 commanded; the engine of a thrust task still burns) and the reference are evaluated on the same
 held-out episodes (``evaluation``: seeds disjoint from training and its model selection). Per task
 and training seed the score is normalised, for the task's headline metric m (lower is better;
-default ``agents.comparison.headline_metrics``'s first):
+default ``agents.evaluation.comparison.headline_metrics``'s first):
 
     score = (mean m of zero - mean m of the arm) / (mean m of zero - mean m of the reference)
 
@@ -24,7 +24,7 @@ of improving on the reference, each with a stratified bootstrap 95 % CI). An arm
 training seed is marked as a pilot. Per task the table gives the metric's mean / median / p90,
 success, losses of control (episodes ended by a termination other than the task's normal end,
 counted apart), the paired ratio of means against the reference with its bootstrap 95 % CI
-(``agents.stats``) and the propellant ratio. Output::
+(``agents.evaluation.stats``) and the propellant ratio. Output::
 
     DIR/benchmark.md, benchmark.json   the tables and every per-episode value behind them
     DIR/benchmark.png                  the aggregate scores with their CIs (rliable)
@@ -42,10 +42,10 @@ from typing import Any
 
 import numpy as np
 
-from agents.comparison import Horizons, headline_metrics, metric_values
-from agents.rollout import NORMAL_ENDS, run_episodes
-from agents.stats import paired_ratio
-from agents.sweep_table import label
+from agents.evaluation.comparison import Horizons, headline_metrics, metric_values
+from agents.evaluation.rollout import NORMAL_ENDS, run_episodes
+from agents.evaluation.stats import paired_ratio
+from agents.training.sweep_table import label
 from slosh_gym.resources import read_config
 
 BENCHMARK_DEFAULTS: dict[str, Any] = {
@@ -71,10 +71,10 @@ AGGREGATES = ("iqm", "median", "mean", "optimality_gap")
 def load_benchmark(path: str | Path | dict[str, Any]) -> dict[str, Any]:
     """The benchmark file merged over the defaults; every task checked (its sweep or arms, its
     env, reference and metric) before anything runs: ``ValueError`` naming the field."""
-    from agents.policies import load_policy
-    from agents.rollout import make_batch
-    from agents.run_config import load_run_config
-    from agents.sweep import load_sweep
+    from agents.policies.factory import load_policy
+    from agents.runs.envs import make_batch
+    from agents.runs.run_config import load_run_config
+    from agents.training.sweep import load_sweep
 
     raw = path if isinstance(path, dict) else read_config(path, "benchmarks", "benchmark", "benchmark") or {}
     unknown = sorted(set(raw) - set(BENCHMARK_DEFAULTS))
@@ -132,7 +132,7 @@ def _arms_from_sweep(folder: Path) -> dict[str, list[tuple[int, str]]]:
 
 def train_arms(bench: dict[str, Any], out: Path, address: str | None) -> None:
     """Run (or resume) each task's sweep into ``out/tasks/<task>``."""
-    from agents.sweep import run_sweep
+    from agents.training.sweep import run_sweep
 
     for name, task in bench["tasks"].items():
         if task["sweep"] is not None:
@@ -141,7 +141,7 @@ def train_arms(bench: dict[str, Any], out: Path, address: str | None) -> None:
 
 
 def _episodes(spec: str, task: dict[str, Any], seeds: list[int]) -> list[dict[str, Any]]:
-    from agents.policies import load_policy
+    from agents.policies.factory import load_policy
 
     return run_episodes(load_policy(spec, task["env_id"]), task["env_id"], seeds, task["env_kwargs"])[0]
 

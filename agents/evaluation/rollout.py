@@ -13,14 +13,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
-from gymnasium.vector import AutoresetMode
 
-import slosh_gym  # noqa: F401  (registers the environments)
-from agents.manoeuvres import PROGRAMME_METRICS, is_programme, manoeuvre_metrics, programme_metrics
+from agents.evaluation.manoeuvres import PROGRAMME_METRICS, is_programme, manoeuvre_metrics, programme_metrics
+from agents.runs.envs import make_batch
 from slosh_gym.checks import check_int
-from slosh_gym.envs.vector import SloshVectorEnv
 
 # success: the episode ends with the attitude error and the rate below these
 DEFAULT_SUCCESS = {"error_deg": 1.0, "rate_deg_s": 0.05}
@@ -44,21 +41,6 @@ class Trajectory:
     rewards: np.ndarray  # (T - 1,)
     termination: str | None = None
     extra: dict[str, Any] = field(default_factory=dict)
-
-
-def make_batch(env_id: str, num_envs: int, env_kwargs: dict[str, Any] | None = None,
-               where: str = "env_kwargs") -> SloshVectorEnv:
-    """``gym.make_vec`` of a slosh_gym env; ``ValueError`` naming env_id, or ``where`` for a
-    keyword the env does not take."""
-    try:
-        env = gym.make_vec(env_id, num_envs=num_envs, autoreset_mode=AutoresetMode.SAME_STEP, **(env_kwargs or {}))
-    except gym.error.Error as exc:
-        raise ValueError(f"env_id: {exc}") from None
-    except TypeError as exc:
-        raise ValueError(f"{where}: {exc}") from None
-    if not isinstance(env, SloshVectorEnv):
-        raise ValueError(f"env_id: must name a slosh_gym environment (got {env_id!r})")
-    return env
 
 
 def body_rate_deg_s(layout: Any, obs: np.ndarray) -> np.ndarray:

@@ -4,7 +4,7 @@ The file maps a batch of raw observations ``obs`` (float32, (n, obs_dim)) to det
 actions ``action`` (float32, (n, act_dim)) with everything in between baked in: the
 VecNormalize observation normalisation and clipping, the actor MLP, and the policy's deterministic
 action for the env it was trained on (metadata ``deterministic_action``): from the Gaussian's mean
-and standard deviation the expected command (``agents.expected_command``, for the command floors
+and standard deviation the expected command (``agents.policies.expected_command``, for the command floors
 in the metadata as ``command_floor``), or the mean clipped to the action bounds, i.e. what
 ``agents.policies.SB3Policy.act`` computes for one decision of a (non-residual) PPO model. The
 graph is written node by node from the weights (``onnx.helper``), so no exporter tracing is
@@ -13,7 +13,7 @@ across steps and stays with the caller: it is in the file's metadata, with the e
 kwargs the policy was trained on. So is ``observation_history`` k: a policy trained with k > 1
 takes ``obs`` of k * obs_dim, the observations of its last k decisions concatenated oldest
 first (zeros for decisions before the episode's first), which the caller keeps. An actor that
-ignores privileged components (``asymmetric_critic``, ``agents.asymmetric``) takes the whole
+ignores privileged components (``asymmetric_critic``, ``agents.runs.asymmetric``) takes the whole
 observation; the graph multiplies those components by zero.
 
 Running it needs only onnxruntime and numpy::
@@ -32,9 +32,9 @@ from typing import Any
 
 import numpy as np
 
-from agents.expected_command import INV_SQRT_2PI, SQRT_HALF, command_floor
-from agents.policies import PPOPolicy
-from agents.rollout import make_batch
+from agents.policies.expected_command import INV_SQRT_2PI, SQRT_HALF, command_floor
+from agents.policies.sb3 import PPOPolicy
+from agents.runs.envs import make_batch
 
 OPSET = 17
 ACTIVATIONS = {"Tanh": "Tanh", "ReLU": "Relu"}  # torch module -> ONNX operator
@@ -46,14 +46,14 @@ def actor_layers(policy: Any) -> list[tuple[str, np.ndarray | None, np.ndarray |
     import torch
     from stable_baselines3.common.torch_layers import FlattenExtractor
 
-    from agents.asymmetric import ActorInput
+    from agents.runs.asymmetric import ActorInput
 
     if getattr(policy, "squash_output", False) or not hasattr(policy, "action_net"):
         raise ValueError("model: must be a PPO MlpPolicy with a Gaussian action (no squashing)")
     extractor = getattr(policy, "pi_features_extractor", None)
     if not isinstance(extractor, (FlattenExtractor, ActorInput)):
         raise ValueError(f"model: the actor's features extractor {type(extractor).__name__} has no ONNX export here "
-                         f"(supported: FlattenExtractor, agents.asymmetric.ActorInput)")
+                         f"(supported: FlattenExtractor, agents.runs.asymmetric.ActorInput)")
     layers: list[tuple[str, np.ndarray | None, np.ndarray | None]] = []
     for module in [*policy.mlp_extractor.policy_net, policy.action_net]:
         if isinstance(module, torch.nn.Linear):
@@ -68,7 +68,7 @@ def actor_layers(policy: Any) -> list[tuple[str, np.ndarray | None, np.ndarray |
 
 def expected_command_nodes(mean: str, std: np.ndarray, floor: np.ndarray, const: Any) -> list[Any]:
     """Nodes from the Gaussian's ``mean`` to ``action``, the expected command
-    ``agents.expected_command.expected_clip(mean, std, floor, 1)``, held inside [floor, 1]."""
+    ``agents.policies.expected_command.expected_clip(mean, std, floor, 1)``, held inside [floor, 1]."""
     from onnx import helper
 
     nodes = []
@@ -106,7 +106,7 @@ def onnx_graph(policy: PPOPolicy, metadata: dict[str, str], floor: np.ndarray, m
     import onnx
     from onnx import TensorProto, helper, numpy_helper
 
-    from agents.asymmetric import actor_mask
+    from agents.runs.asymmetric import actor_mask
 
     sb3 = policy.model.policy
     obs_dim = int(np.prod(policy.model.observation_space.shape))
@@ -161,7 +161,7 @@ def export_onnx(model_spec: str | Path, output: str | Path | None = None) -> Pat
     (default ``./<model name>.onnx``)."""
     import onnx
 
-    from agents.evaluate import resolve_env
+    from agents.policies.factory import resolve_env
     from slosh_gym import __version__
 
     policy = PPOPolicy.load(model_spec)
@@ -244,7 +244,7 @@ def export_parser() -> argparse.ArgumentParser:
 
 def main_export(argv: list[str] | None = None) -> int:
     args = export_parser().parse_args(argv)
-    from agents.evaluate import resolve_env
+    from agents.policies.factory import resolve_env
 
     path = export_onnx(args.model, args.output)
     print(f"wrote {path} ({path.stat().st_size / 1024:.1f} kB)")

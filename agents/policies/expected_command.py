@@ -76,12 +76,12 @@ def expected_squashed(mean: Any, std: Any, high: Any, offset: Any, low: Any) -> 
 
 
 def command(decision: Any, offset: np.ndarray | float, floor: np.ndarray, expected: bool = True) -> np.ndarray:
-    """The env action (float32, in [-1, 1]) of an ``agents.algorithms.Decision`` added to ``offset``
+    """The env action (float32, in [-1, 1]) of an ``agents.runs.algorithms.Decision`` added to ``offset``
     (a residual policy's baseline action, else 0): the sample, the expected command (``expected``)
     or the distribution's centre (clipped)."""
     import torch
 
-    from agents.algorithms import GAUSSIAN, SQUASHED
+    from agents.runs.algorithms import GAUSSIAN, SQUASHED
 
     offset = np.broadcast_to(np.asarray(offset, dtype=np.float64), decision.mean.shape)
     if decision.sample is not None:

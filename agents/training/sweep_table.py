@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-# the evaluation metrics the tables carry (agents.rollout.summarize), in display order
+# the evaluation metrics the tables carry (agents.evaluation.rollout.summarize), in display order
 METRICS = ("success_rate", "mean_final_error_deg", "median_final_error_deg", "mean_rms_error_deg",
            "mean_final_rate_deg_s", "median_settling_time_s", "mean_propellant_used_kg", "mean_peak_slosh_deg",
            "mean_return", "mean_delta_v_achieved", "mean_delta_v_direction_error_deg")

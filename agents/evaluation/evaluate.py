@@ -7,12 +7,12 @@ Per-episode metrics (``<policy>_episodes.csv``): return, final and RMS attitude 
 settling time (the time after which the error stays <= the tolerance; NaN if it never does),
 success (final error <= 1 deg and final rate <= 0.05 deg/s, not terminated), propellant used,
 peak slosh angle, peak rate; for Burn-v0 also delta-V achieved and its direction error; for
-ThrustSteering-v0 the headline metrics per manoeuvre (``agents.manoeuvres``: settling time
+ThrustSteering-v0 the headline metrics per manoeuvre (``agents.evaluation.manoeuvres``: settling time
 after each commanded step, residual error before the next) and their means; for
 PitchProgram-v0 also the programme's RMS and peak thrust-axis error while it runs.
 ``summary.csv``/``summary.json`` aggregate them per policy; ``episode_<policy>_seed<s>.png``
 show chosen episodes, ``comparison.png`` the policies on the task's headline metrics
-(paired per seed against the first baseline, ``agents.plots.plot_comparison``).
+(paired per seed against the first baseline, ``agents.evaluation.plots.plot_comparison``).
 
 The env: ``--env``/``--env-kwargs``, else the first PPO model's training config
 (``config.yaml`` beside the model), else ``SloshGym/Pointing-v0`` with its default task.
@@ -26,12 +26,12 @@ import math
 from pathlib import Path
 from typing import Any
 
-from agents.baselines import MRPFeedback
-from agents.policies import Policy, load_policy, run_config_of
-from agents.rollout import DEFAULT_SUCCESS, run_episodes, summarize
-from agents.run_files import check_evaluation_folder
+from agents.baselines.mrp import MRPFeedback
+from agents.evaluation.rollout import DEFAULT_SUCCESS, run_episodes, summarize
+from agents.policies.factory import load_policy, resolve_env
+from agents.policies.interface import Policy
+from agents.runs.run_files import check_evaluation_folder
 from slosh_gym.checks import check_int
-from slosh_gym.resources import model_path
 
 SUMMARY_COLUMNS = [
     ("success_rate", "success", "{:.0%}"),
@@ -54,20 +54,6 @@ SUMMARY_COLUMNS = [
     ("mean_programme_rms_error_deg", "programme RMS err [deg]", "{:.3f}"),
     ("mean_programme_peak_error_deg", "programme peak err [deg]", "{:.3f}"),
 ]
-
-
-def model_env(spec: str) -> tuple[str, dict[str, Any]] | None:
-    """(env_id, env_kwargs) from a PPO model's config.yaml, if there is one."""
-    if spec.startswith("baseline:") or spec == "random":
-        return None
-    found = run_config_of(model_path(spec))
-    if found is None:
-        return None
-    cfg_path, raw = found
-    env_id, env_kwargs = raw.get("env_id", "SloshGym/Pointing-v0"), raw.get("env_kwargs") or {}
-    if not isinstance(env_id, str) or not isinstance(env_kwargs, dict):
-        raise ValueError(f"{cfg_path}: env_id must be a string and env_kwargs a mapping")
-    return env_id, env_kwargs
 
 
 def format_table(summaries: dict[str, dict[str, float]]) -> str:
@@ -97,25 +83,12 @@ def markdown_table(summaries: dict[str, dict[str, float]]) -> str:
 def _plot_comparison(results: dict[str, tuple[list[dict[str, Any]], list[Any]]], reference: str | None,
                      env_id: str, env_kwargs: dict[str, Any], out: Path, success: dict[str, float]) -> Path:
     """comparison.png: the policies on ``env_id``'s headline metrics, paired against ``reference``."""
-    from agents.comparison import Horizons, headline_metrics
-    from agents.plots import plot_comparison
+    from agents.evaluation.comparison import Horizons, headline_metrics
+    from agents.evaluation.plots import plot_comparison
 
     return plot_comparison(results, out / "comparison.png", headline_metrics(env_id),
                            Horizons.for_env(env_id, env_kwargs), reference=reference, success=success,
                            settle_tol_deg=success["error_deg"], title=f"{' vs '.join(results)} on {env_id}")
-
-
-def resolve_env(specs: list[str], env_id: str | None = None,
-                env_kwargs: dict[str, Any] | None = None) -> tuple[str, dict[str, Any]]:
-    """The env to run ``specs`` on: ``env_id`` or the first PPO model's training env (else
-    Pointing-v0), and ``env_kwargs`` or that model's training kwargs when the model was trained on
-    that env id (e.g. ``observe_slosh`` for an asymmetric critic's privileged entry)."""
-    found = next((e for e in (model_env(s) for s in specs) if e), None)
-    if env_id is None:
-        env_id = found[0] if found else "SloshGym/Pointing-v0"
-    if env_kwargs is None:
-        env_kwargs = found[1] if found and found[0] == env_id else {}
-    return env_id, env_kwargs
 
 
 def evaluate(policies: list[str | Policy], episodes: int = 100, seed: int = 10_000, env_id: str | None = None,
@@ -160,7 +133,7 @@ def evaluate(policies: list[str | Policy], episodes: int = 100, seed: int = 10_0
                 w.writerows(metrics)
             files.append(str(path))
             if plots:
-                from agents.plots import plot_episode
+                from agents.evaluation.plots import plot_episode
 
                 for i in chosen:
                     if i < len(trajs):

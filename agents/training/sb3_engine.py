@@ -1,99 +1,26 @@
-"""Training (stable-baselines3 PPO, RecurrentPPO, SAC, TD3; torch on CPU) from a YAML run config.
+"""The ``sb3`` engine (``agents.runs.engines``): a run config's stable-baselines3 algorithm
+(``agents.runs.algorithms``: PPO, RecurrentPPO, SAC, TD3; torch on CPU) trained in this process on
+the native vector env, under the run life cycle of ``agents.training.train`` (checked output
+folder, interrupts, best/ final/ and checkpoints: see there).
 
-    slosh-gym train pointing_ppo [--timesteps N] [--output DIR] [--resume CKPT | --overwrite]
-
-The run config (``configs/training/pointing_ppo.yaml`` documents every field;
-``agents.run_config`` holds the defaults and the schema) names the env id and its
-task/spacecraft/overrides, the number of envs of the native vector env, the algorithm
-(``agents.algorithms``), its hyperparameters and a residual baseline,
-total timesteps, seed, observation/reward normalisation and the output folder. The output
-folder gets::
-
-    config.yaml             the exact run config (after defaults and command-line overrides)
-    run_info.json           package versions, git revision (and whether the tree was dirty), command, timings;
-                            after a resume, the earlier parts' records under "earlier_parts"
-    tb/                     TensorBoard logs (tensorboard --logdir DIR/tb)
-    checkpoints/            ppo_<steps>_steps.zip + ppo_vecnormalize_<steps>_steps.pkl every checkpoint_freq steps
-    best/model.zip          the best model by the periodic seeded evaluation (success rate, then mean return)
-    best/vecnormalize.pkl   ... and its normalisation statistics
-    best/eval.json          that evaluation
-    final/model.zip         the model at the end (or at Ctrl-C), final/vecnormalize.pkl
-    evaluations.csv         every periodic evaluation
-
-No result is lost (see docs/agents.md, "Run folders"): the whole run config is checked, and
-the resume checkpoint loaded and checked against the env, before anything is written; a
-non-empty output folder is refused unless ``--resume`` (continue: evaluations.csv and
-run_info.json are appended to, best/ is replaced only by a better model) or ``--overwrite``
-(replace the run) is given; every model, statistics and record file is written under a
-temporary name and renamed into place, a model with its statistics as one set, so an
-interrupt at any moment leaves the old or the new complete set.
-
-Ctrl-C (or SIGTERM) stops training after saving ``final/`` (and a checkpoint), so the run is
-usable and resumable: ``--resume DIR/checkpoints/ppo_<steps>_steps.zip`` (or ``--resume
-DIR/final``) continues the step count, the TensorBoard curves and the normalisation statistics.
-A second Ctrl-C while that is being saved stops at once, leaving the earlier files intact.
+The env the algorithm sees, inside out: the SB3 view of the native vector env, the residual
+baseline (``agents.training.residual``), VecMonitor, action repeat, the training-only reward
+shaping, the observation history (VecFrameStack), VecNormalize.
 """
 
 from __future__ import annotations
 
-import contextlib
-import os
-import platform
-import signal
-import subprocess
-import sys
-import threading
 import time
-from collections.abc import Iterator
-from importlib import metadata
 from pathlib import Path
 from typing import Any, cast
 
 import numpy as np
-import yaml
 
-from agents.algorithms import ALGORITHMS
-from agents.engines import ENGINES
-from agents.run_config import DEFAULTS, REPO, load_run_config
-from agents.run_files import RunFolder, check_output_folder, clear_run, remove_stale_temporaries, write_text
-
-__all__ = ["DEFAULTS", "REPO", "action_repeat_wrapper", "interrupts_raise", "load_run_config", "run_info",
-           "shaped_bonus", "source_revision", "start_run", "train"]
-
-
-def source_revision(root: Path = REPO, module: Path = Path(__file__)) -> dict[str, Any]:
-    """The git revision of the source tree the package runs from and whether it had uncommitted
-    changes; ``None`` for both when it runs from an installed copy. A wheel installed into a
-    virtual environment that sits inside some git repository would otherwise report that
-    repository's revision, so the revision counts only when ``root`` is the top of a work tree
-    that tracks ``module`` (this very file)."""
-    def git(*args: str) -> subprocess.CompletedProcess:
-        return subprocess.run(["git", "-C", str(root), *args], capture_output=True, text=True)
-
-    try:
-        top = git("rev-parse", "--show-toplevel")
-        relative = module.resolve().relative_to(root.resolve()).as_posix()
-        tracked = top.returncode == 0 and Path(top.stdout.strip()).resolve() == root.resolve() \
-            and git("ls-files", "--error-unmatch", relative).returncode == 0
-        if tracked:
-            return {"revision": git("rev-parse", "HEAD").stdout.strip(),
-                    "dirty": bool(git("status", "--porcelain").stdout.strip())}
-    except (OSError, ValueError):
-        pass
-    return {"revision": None, "dirty": None}
-
-
-def run_info(cfg: dict[str, Any]) -> dict[str, Any]:
-    """Package versions, git revision, machine and command of this run."""
-    versions: dict[str, str | None] = {}
-    for pkg in ("slosh-gym", "stable-baselines3", "torch", "gymnasium", "numpy", "numba"):
-        try:
-            versions[pkg] = metadata.version(pkg)
-        except metadata.PackageNotFoundError:
-            versions[pkg] = None
-    return {"versions": versions, "python": sys.version.split()[0], "platform": platform.platform(),
-            "cpu_count": os.cpu_count(), "git": source_revision(), "command": sys.argv,
-            "started": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
+from agents.policies.sb3 import SB3Policy, load_model, resolve_model_files
+from agents.runs.algorithms import ALGORITHMS
+from agents.runs.envs import make_batch
+from agents.runs.run_files import RunFolder
+from agents.training.train import interrupts_raise, start_run
 
 
 def shaped_bonus(error_deg: np.ndarray, rate_deg_s: np.ndarray, shaping: dict[str, Any]) -> np.ndarray:
@@ -185,7 +112,7 @@ def _make_vec(cfg: dict[str, Any]):
 
     venv: VecEnv = make_sb3_vec_env(cfg["env_id"], num_envs=cfg["num_envs"], **cfg["env_kwargs"])
     if cfg["residual"]["baseline"] is not None:  # below everything: the baseline acts on every env step
-        from agents.residual import residual_vec_env
+        from agents.training.residual import residual_vec_env
 
         venv = residual_vec_env(venv, cfg["residual"]["baseline"])
     venv = VecMonitor(venv)
@@ -220,10 +147,7 @@ def check_resume(resume: str | Path, cfg: dict[str, Any]) -> tuple[Path, Path | 
     """The checkpoint's (zip, statistics) after loading both and checking the model against the
     run's env (spaces, env id, action mode), its statistics against ``normalize`` and its
     network against ``ppo.net_arch``; ``ValueError`` naming the file otherwise."""
-    from agents.policies import PPOPolicy, resolve_model_files
-    from agents.rollout import make_batch
-
-    policy = PPOPolicy.load(resume)
+    policy = SB3Policy.load(resume)
     zip_path, stats_path = resolve_model_files(resume)
     normalised = [k for k in ("obs", "reward") if cfg["normalize"][k]]
     if normalised and stats_path is None:
@@ -245,29 +169,6 @@ def check_resume(resume: str | Path, cfg: dict[str, Any]) -> tuple[Path, Path | 
     return zip_path, stats_path
 
 
-def _output_folder(cfg: dict[str, Any]) -> Path:
-    out = Path(cfg["output_dir"])
-    return out if out.is_absolute() else Path.cwd() / out
-
-
-@contextlib.contextmanager
-def interrupts_raise() -> Iterator[None]:
-    """Ctrl-C (SIGINT) and SIGTERM raise KeyboardInterrupt, even in a process started in the
-    background (where a shell makes it inherit an ignored SIGINT); main thread only."""
-    previous = {}
-    if threading.current_thread() is threading.main_thread():
-        def _stop(signum: int, frame: Any) -> None:
-            raise KeyboardInterrupt
-
-        for sig in (signal.SIGINT, signal.SIGTERM):
-            previous[sig] = signal.signal(sig, _stop)
-    try:
-        yield
-    finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
-
-
 def _learn(model: Any, steps: int, callbacks: list[Any], progress_bar: bool, resume: bool) -> bool:
     """``model.learn``; True if it was interrupted (Ctrl-C, SIGTERM)."""
     from stable_baselines3.common.callbacks import CallbackList
@@ -283,7 +184,7 @@ def _learn(model: Any, steps: int, callbacks: list[Any], progress_bar: bool, res
 
 def _finish(model: Any, venv: Any, run: RunFolder, evaluator: Any, interrupted: bool) -> None:
     """final/, a checkpoint, the closing evaluation, best/ if no evaluation made one."""
-    from agents.callbacks import save_checkpoint, save_model_set
+    from agents.training.callbacks import save_checkpoint, save_model_set
 
     save_model_set(run.out / "final", model, venv)
     save_checkpoint(run.out / "checkpoints", model, venv)
@@ -293,39 +194,6 @@ def _finish(model: Any, venv: Any, run: RunFolder, evaluator: Any, interrupted: 
         save_model_set(run.out / "best", model, venv)
 
 
-def start_run(cfg: dict[str, Any], out: Path, resume: str | Path | None, overwrite: bool
-              ) -> tuple[RunFolder, dict[str, Any]]:
-    """The checked run's output folder made ready (``--overwrite`` clears it, stale temporaries
-    go), its config.yaml and this part's run_info.json written; (its records, the info)."""
-    if overwrite:
-        clear_run(out)
-    out.mkdir(parents=True, exist_ok=True)
-    remove_stale_temporaries(out)
-    run = RunFolder(out)
-    write_text(out / "config.yaml", yaml.safe_dump(cfg, sort_keys=False))
-    info = {**run_info(cfg), **({"resumed_from": str(resume)} if resume is not None else {})}
-    run.write_info(info)
-    return run, info
-
-
-def train(config: str | Path | dict[str, Any], total_timesteps: int | None = None, output_dir: str | Path | None = None,
-          resume: str | Path | None = None, seed: int | None = None, num_envs: int | None = None,
-          progress_bar: bool = True, verbose: int = 0, overwrite: bool = False, address: str | None = None) -> Path:
-    """Train the run config's algorithm with its engine (``agents.engines``: ``sb3`` here,
-    ``rllib`` on Ray, ``address`` the cluster to join); return the output folder (see the module
-    docstring).
-
-    Raises ``ValueError`` (naming the field, file or argument) before writing anything for an
-    invalid config, an unusable resume checkpoint or a non-empty output folder without
-    ``resume``/``overwrite``."""
-    cfg = load_run_config(config, total_timesteps=total_timesteps, output_dir=output_dir and str(output_dir),
-                          seed=seed, num_envs=num_envs)
-    out = _output_folder(cfg)
-    check_output_folder(out, resume is not None, overwrite)
-    return ENGINES[cfg["engine"]].train(cfg, out, resume=resume, overwrite=overwrite, verbose=verbose,
-                                        progress_bar=progress_bar, address=address)
-
-
 def train_sb3(cfg: dict[str, Any], out: Path, resume: str | Path | None = None, overwrite: bool = False,
               verbose: int = 0, progress_bar: bool = True) -> Path:
     """The ``sb3`` engine: train a checked run config's algorithm in this process into the checked
@@ -333,8 +201,7 @@ def train_sb3(cfg: dict[str, Any], out: Path, resume: str | Path | None = None, 
     import torch
     from stable_baselines3.common.utils import set_random_seed
 
-    from agents.callbacks import PeriodicCheckpoint, PeriodicEval
-    from agents.policies import load_model
+    from agents.training.callbacks import PeriodicCheckpoint, PeriodicEval
 
     zip_path, stats_path = check_resume(resume, cfg) if resume is not None else (None, None)
     with interrupts_raise():

@@ -11,9 +11,9 @@ from typing import Any
 
 import numpy as np
 
-from agents.comparison import Horizons, metric_values
-from agents.rollout import DEFAULT_SUCCESS
-from agents.stats import paired_ratio
+from agents.evaluation.comparison import Horizons, metric_values
+from agents.evaluation.rollout import DEFAULT_SUCCESS
+from agents.evaluation.stats import paired_ratio
 
 
 def _plt():
@@ -114,7 +114,7 @@ def common_bins(samples: Sequence[np.ndarray], bins: int = 30) -> tuple[np.ndarr
 
 
 def metric_label(key: str, settle_tol_deg: float | None = None) -> str:
-    """Axis label with its unit for a per-episode metric (``agents.rollout``, ``agents.manoeuvres``)."""
+    """Axis label with its unit for a per-episode metric (``rollout``, ``manoeuvres``)."""
     if key in METRIC_LABELS:
         label = METRIC_LABELS[key]
     else:
@@ -235,7 +235,7 @@ def comparison_figure(results: dict[str, tuple[list[dict[str, Any]], list[Any]]]
                       settle_tol_deg: float | None = None, title: str = "") -> Any:
     """The matplotlib figure of ``plot_comparison``: policies ({name: (per-episode rows,
     trajectories)}) over the same seeds, judged on the task's ``metrics`` (headline first,
-    ``agents.comparison.headline_metrics``): the attitude error versus time (median and 10-90 %
+    ``agents.evaluation.comparison.headline_metrics``): the attitude error versus time (median and 10-90 %
     band, if trajectories were recorded); the first metric paired per seed against
     ``reference`` (default: the first policy); one histogram per metric with bin edges common to
     every policy; the success rates. A metric equal in every episode of every policy, and
@@ -288,7 +288,7 @@ def plot_comparison(results: dict[str, tuple[list[dict[str, Any]], list[Any]]], 
 
 
 def plot_learning_curves(curves: dict[str, list[dict[str, str]]], path: str | Path, title: str = "") -> Path:
-    """One line per training run from its evaluations.csv rows (``agents.train``): mean final
+    """One line per training run from its evaluations.csv rows (``agents.training.train``): mean final
     attitude error (log scale), success rate and mean return versus policy decisions."""
     plt = _plt()
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.5))

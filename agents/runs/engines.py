@@ -3,8 +3,8 @@ engine, so that none of them branches on an engine's name.
 
 | engine  | trains                                                    | residual | Ray actors per trial |
 |---------|-----------------------------------------------------------|----------|----------------------|
-| `sb3`   | every algorithm of ``agents.algorithms`` in this process  | yes      | 0                    |
-| `rllib` | PPO on Ray (``agents.rllib_engine``), env runner actors   | no       | ``rllib.num_env_runners`` |
+| `sb3`   | every algorithm of ``agents.runs.algorithms`` in this process  | yes      | 0                    |
+| `rllib` | PPO on Ray (``agents.training.rllib_engine``), env runner actors   | no       | ``rllib.num_env_runners`` |
 
 A trainer is named ``"module:function"`` and imported when it runs, so the registry costs no
 import of torch, stable-baselines3 or Ray. It is called as ``trainer(cfg, out, resume=...,
@@ -40,7 +40,7 @@ class Engine:
         return _resolve(self.trainer)(cfg, out, resume=resume, overwrite=overwrite, verbose=verbose, **kwargs)
 
     def check(self, cfg: dict[str, Any]) -> None:
-        """The engine's own checks of a run config (the common ones are ``agents.run_config``'s)."""
+        """The engine's own checks of a run config (the common ones are ``agents.runs.run_config``'s)."""
         if self.checker is not None:
             _resolve(self.checker)(cfg)
 
@@ -51,9 +51,9 @@ def _resolve(target: str) -> Callable[..., Any]:
 
 
 ENGINES: dict[str, Engine] = {
-    "sb3": Engine("sb3", "stable-baselines3 in this process, over the native vector env", "agents.train:train_sb3",
+    "sb3": Engine("sb3", "stable-baselines3 in this process, over the native vector env", "agents.training.sb3_engine:train_sb3",
                   ("progress_bar",), None, True, lambda cfg: 0),
     "rllib": Engine("rllib", "RLlib PPO on Ray, sampling in env runner actors (address: the cluster to join)",
-                    "agents.rllib_engine:train_rllib", ("address",), "agents.rllib_engine:check_rllib_config",
+                    "agents.training.rllib_engine:train_rllib", ("address",), "agents.training.rllib_engine:check_rllib_config",
                     False, lambda cfg: int(cfg["rllib"]["num_env_runners"])),
 }

@@ -1,5 +1,5 @@
 """Pointing's strongest classical baseline: a rate-limited eigenaxis slew (bang-coast-bang
-profile) tracked by the MRP-PD law of ``agents.baselines``.
+profile) tracked by the MRP-PD law of ``agents.baselines.mrp``.
 
 At each episode's start the baseline reads the error sigma_BR (``attitude_error``): the
 principal axis e and angle Phi0 of the rotation from the target R to B. The reference frame D
@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from agents.baselines import MRPFeedback
+from agents.baselines.mrp import MRPFeedback
 
 
 def bang_coast_bang(angle: np.ndarray, accel: np.ndarray, rate: float | None, t: np.ndarray

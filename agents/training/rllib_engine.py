@@ -15,7 +15,7 @@ The output folder gets what the SB3 path writes, in RLlib's formats: ``config.ya
 RLlib sampled them, losses, the periodic evaluation), ``checkpoints/rllib_<steps>_steps/``
 (whole algorithm, for ``--resume``), ``best/`` and ``final/`` (the policy network,
 ``rl_module/``, for ``slosh-gym evaluate``; ``best/eval.json``) and ``evaluations.csv``. The
-periodic evaluation is the project's own (``agents.rollout.run_episodes`` on seeded episodes).
+periodic evaluation is the project's own (``agents.evaluation.rollout.run_episodes`` on seeded episodes).
 """
 
 from __future__ import annotations
@@ -26,10 +26,10 @@ import time
 from pathlib import Path
 from typing import Any
 
-from agents.ray_cluster import connect, resolve_address
-from agents.rllib_policy import RLLIB_MODULE_DIR, RLlibPolicy
-from agents.rollout import run_episodes, summarize
-from agents.run_files import RunFolder, write_set
+from agents.evaluation.rollout import run_episodes, summarize
+from agents.policies.rllib import RLLIB_MODULE_DIR, RLlibPolicy
+from agents.runs.ray_cluster import connect, resolve_address
+from agents.runs.run_files import RunFolder, write_set
 
 # run-config field -> RLlib PPO training() argument
 RLLIB_PPO_FIELDS = {"gamma": "gamma", "gae_lambda": "lambda_", "clip_range": "clip_param", "ent_coef": "entropy_coeff",
@@ -121,7 +121,7 @@ def train_rllib(cfg: dict[str, Any], out: Path, resume: str | Path | None = None
                 verbose: int = 0, address: str | None = None) -> Path:
     """Train RLlib PPO from a checked run config into the checked output folder ``out``; the
     resume checkpoint and the address are checked before anything is written. Returns ``out``."""
-    from agents.train import interrupts_raise, start_run
+    from agents.training.train import interrupts_raise, start_run
 
     checkpoint = check_rllib_checkpoint(resume) if resume is not None else None
     resolve_address(address)
@@ -220,7 +220,7 @@ class EvaluationRecorder:
         return int(float(self.run.evaluations[-1]["timesteps"])) if self.run.evaluations else None
 
     def evaluate(self, module: Any, steps: int, tb: Any) -> dict[str, Any]:
-        from agents.callbacks import EVAL_COLUMNS
+        from agents.training.callbacks import EVAL_COLUMNS
 
         s = summarize(run_episodes(RLlibPolicy(module), self.env_id, self.seeds, self.env_kwargs)[0])
         row = {"timesteps": steps, "wall_s": round(time.time() - self.started, 1),
