@@ -21,7 +21,7 @@ solve with the result scaled down, as before, reached only the single thrusters'
 (for ``kick_stage`` 79 N m in pitch where its couples give 144 N m).
 
 ``torque_envelope`` reports the attainable torque per axis and sense. The classical baselines
-(``agents.baselines.mrp``) allocate their torque commands with ``allocate``, and the environments'
+(``agents.baselines``) allocate their torque commands with ``allocate``, and the environments'
 ``rcs_torque`` action mode with the same compiled solver (``slosh_gym.envs.kernels.allocate_rcs``);
 their momentum desaturation (``slosh_gym.envs.desaturation``) builds its couples with ``nnls``.
 """

@@ -3,7 +3,7 @@
 ``load_policy(spec)`` builds one from a string:
 
 - ``"baseline:mrp_pd"`` / ``"baseline:mrp_pd_thrusters"`` (optional ``@gains.yaml``): a
-  classical baseline (``agents.baselines.mrp``);
+  classical baseline (``agents.baselines``);
 - a model folder (a run's ``best/``), a ``.zip`` saved by the sb3 engine with its
   ``vecnormalize*.pkl`` beside it, or the name of a shipped model (``pointing_ppo``, ``burn_ppo``:
   ``slosh_gym/models/``): ``agents.policies.sb3``;
