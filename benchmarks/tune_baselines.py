@@ -30,11 +30,11 @@ import time
 from typing import Any
 
 import numpy as np
-from agents.runs.envs import make_batch
 
 from agents.baselines.registry import make_baseline
 from agents.evaluation.comparison import Horizons, headline_metrics, metric_values
 from agents.evaluation.rollout import run_episodes
+from agents.runs.envs import make_batch
 from slosh_gym.spacecraft import Spacecraft
 
 # task -> env id, env kwargs, baselines with their extra gain grids, PD grid, fixed gains

@@ -39,13 +39,17 @@ def _psi(z: Any) -> Any:
     return z * 0.5 * (1.0 + torch.erf(z * SQRT_HALF)) + INV_SQRT_2PI * torch.exp(-0.5 * z * z)
 
 
-def expected_clip(mean: Any, std: Any, low: Any, high: float = 1.0) -> Any:
-    """E[clip(mean + std * eps, low, high)] per component (torch tensors, std > 0); held inside
-    [low, high] against round-off (Psi's difference in a tail cancels to ~1e-17)."""
+def expected_clip(mean: Any, std: Any, low: Any, high: Any = 1.0) -> Any:
+    """E[clip(mean + std * eps, low, high)] per component (torch tensors, std > 0; ``high`` a
+    number or a tensor); held inside [low, high] against round-off (Psi's difference in a tail
+    cancels to ~1e-17)."""
     import torch
 
     value = low + std * (_psi((mean - low) / std) - _psi((mean - high) / std))
-    return torch.clamp(torch.maximum(value, torch.as_tensor(low, dtype=value.dtype)), max=high)
+    value = torch.maximum(value, torch.as_tensor(low, dtype=value.dtype))
+    if isinstance(high, torch.Tensor):
+        return torch.minimum(value, high)
+    return torch.clamp(value, max=high)
 
 
 def expected_squashed(mean: Any, std: Any, high: Any, offset: Any, low: Any) -> Any:
@@ -75,15 +79,20 @@ def expected_squashed(mean: Any, std: Any, high: Any, offset: Any, low: Any) -> 
     return torch.clamp(torch.maximum(value, low), max=1.0)
 
 
-def command(decision: Any, offset: np.ndarray | float, floor: np.ndarray, expected: bool = True) -> np.ndarray:
+def command(decision: Any, offset: np.ndarray | float, floor: np.ndarray, expected: bool = True,
+            gain: np.ndarray | None = None, bound: float = 1.0) -> np.ndarray:
     """The env action (float32, in [-1, 1]) of an ``agents.runs.algorithms.Decision`` added to ``offset``
     (a residual policy's baseline action, else 0): the sample, the expected command (``expected``)
-    or the distribution's centre (clipped)."""
+    or the distribution's centre (clipped). ``gain`` (per row, a gated residual's
+    ``agents.policies.residual_gate.gate_gain``) scales the decision's action, clipped to its
+    ``bound``, before it is added: ``clip(offset + gain * clip(a, -bound, bound), floor, 1)``."""
     import torch
 
     from agents.runs.algorithms import GAUSSIAN, SQUASHED
 
     offset = np.broadcast_to(np.asarray(offset, dtype=np.float64), decision.mean.shape)
+    if gain is not None:
+        return gated_command(decision, offset, floor, expected, np.broadcast_to(gain, decision.mean.shape), bound)
     if decision.sample is not None:
         return np.clip(offset + decision.sample, -1.0, 1.0).astype(np.float32)
     if not expected or decision.kind not in (GAUSSIAN, SQUASHED):
@@ -96,6 +105,38 @@ def command(decision: Any, offset: np.ndarray | float, floor: np.ndarray, expect
         value = expected_clip(t["offset"] + t["mean"], t["std"], t["low"])
     else:
         value = expected_squashed(t["mean"], t["std"], t["high"], t["offset"], t["low"])
+    return value.numpy().astype(np.float32)
+
+
+def gated_command(decision: Any, offset: np.ndarray, floor: np.ndarray, expected: bool, gain: np.ndarray,
+                  bound: float) -> np.ndarray:
+    """``command`` of a gated residual (gain g > 0): the env action clip(b + g clip(a, -B, B), lo, 1).
+    For a Gaussian a ~ N(mu, sigma^2) that equals clip(b + g a, L, H) with L = clip(b - g B, lo, 1)
+    and H = clip(b + g B, lo, 1) (the inner clip only moves the bounds), so its expectation is
+    ``expected_clip(b + g mu, g sigma, L, H)``; a squashed a = h tanh(.) never reaches B (h <= B),
+    so g scales h."""
+    import torch
+
+    from agents.runs.algorithms import GAUSSIAN, SQUASHED
+
+    if decision.sample is not None:
+        return np.clip(offset + gain * np.clip(decision.sample, -bound, bound), -1.0, 1.0).astype(np.float32)
+    if not expected or decision.kind not in (GAUSSIAN, SQUASHED):
+        centre = decision.high * np.tanh(decision.mean) if decision.kind == SQUASHED else decision.mean
+        return np.clip(offset + gain * np.clip(centre, -bound, bound), -1.0, 1.0).astype(np.float32)
+    t = {k: torch.tensor(np.broadcast_to(v, decision.mean.shape), dtype=torch.float64) for k, v in
+         (("mean", decision.mean), ("std", decision.std), ("offset", offset), ("low", floor), ("gain", gain),
+          ("high", 1.0 if decision.high is None else decision.high))}
+    if decision.kind == GAUSSIAN:
+        low = torch.clamp(torch.maximum(t["offset"] - t["gain"] * bound, t["low"]), max=1.0)
+        high = torch.clamp(torch.maximum(t["offset"] + t["gain"] * bound, t["low"]), max=1.0)
+        centre = t["offset"] + t["gain"] * torch.clamp(t["mean"], -bound, bound)
+        std = t["gain"] * t["std"]  # 0 at the target (g = 0): the command is then the baseline's
+        value = torch.where(std > 0.0, expected_clip(t["offset"] + t["gain"] * t["mean"], torch.clamp(std, min=1e-12),
+                                                     low, high), torch.minimum(torch.maximum(centre, low), high))
+    else:
+        value = expected_squashed(t["mean"], t["std"], torch.clamp(t["gain"], min=1e-12) * t["high"], t["offset"],
+                                  t["low"])
     return value.numpy().astype(np.float32)
 
 

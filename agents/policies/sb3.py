@@ -15,14 +15,12 @@ import numpy as np
 from agents.baselines.registry import baseline_from_spec
 from agents.policies.expected_command import command, command_floor, resolve
 from agents.policies.interface import Policy
+from agents.runs.residual import RESIDUAL_BOUND, check_gate, gate_gain, observation_layout
 
 # how a deterministic action is made: the expected physical command, the clipped mean, or the
 # expected command unless the env echoes throttles in its observation (agents.policies.expected_command.resolve)
 DETERMINISTIC_ACTIONS = ("auto", "expected", "mean")
 
-# a residual policy's action bound: twice the env's, so that the algorithm's own clipping is exact
-# (``agents.training.residual``)
-RESIDUAL_BOUND = 2.0
 
 
 def _normalize_obs(stats: Any, obs: np.ndarray) -> np.ndarray:
@@ -47,6 +45,7 @@ class TrainedFor:
     config_path: Path
     algorithm: str = "ppo"
     residual: str | None = None  # the residual's baseline spec
+    residual_gate_deg: float | None = None  # its authority gate (agents.runs.residual)
     deterministic_action: str = "mean"  # the run config's; mean for a config.yaml that predates the key
 
 
@@ -79,7 +78,7 @@ def trained_for(model_path: Path) -> TrainedFor | None:
     env.close()
     return TrainedFor(cfg["env_id"], cfg["env_kwargs"], mode, cfg["normalize"]["obs"], cfg["action_repeat"],
                       cfg["observation_history"], cfg_path, cfg["algorithm"], cfg["residual"]["baseline"],
-                      deterministic_action)
+                      cfg["residual"]["gate_deg"], deterministic_action)
 
 
 def load_model(zip_path: Path, algorithm: str = "ppo", **kwargs: Any) -> Any:
@@ -124,7 +123,8 @@ class SB3Policy(Policy):
     (biased wherever the distribution reaches a bound); ``"auto"`` (the default) the expected
     command, except on an env that observes its previous action with throttle components, where the
     expected throttle would be echoed back outside what training saw (then the centre). A
-    ``residual`` baseline's action is added to every step's command (``agents.training.residual``).
+    ``residual`` baseline's action is added to every step's command (``agents.training.residual``),
+    the learned one scaled by the authority gate with ``residual_gate_deg`` (``agents.runs.residual``).
 
     ``observation_history`` k > 1: the model's input is the observations of the last k decisions
     (``model_input``). ``trained`` (read by ``load`` from the run's config.yaml, with
@@ -133,8 +133,8 @@ class SB3Policy(Policy):
 
     def __init__(self, model: Any, vecnormalize: Any = None, name: str = "ppo", deterministic: bool = True,
                  action_repeat: int = 1, trained: TrainedFor | None = None, observation_history: int = 1,
-                 deterministic_action: str = "auto", algorithm: str = "ppo", residual: Policy | None = None
-                 ) -> None:
+                 deterministic_action: str = "auto", algorithm: str = "ppo", residual: Policy | None = None,
+                 residual_gate_deg: float | None = None) -> None:
         from agents.runs.algorithms import algorithm as algorithm_entry
 
         if deterministic_action not in DETERMINISTIC_ACTIONS:
@@ -143,6 +143,10 @@ class SB3Policy(Policy):
         self.model = model
         self.algorithm = algorithm_entry(algorithm)
         self.residual = residual
+        if residual_gate_deg is not None and residual is None:
+            raise ValueError(f"residual_gate_deg: gates a residual policy's action; there is no residual baseline "
+                             f"(got residual_gate_deg={residual_gate_deg!r}, residual=None)")
+        self.residual_gate_deg = residual_gate_deg
         self.deterministic_action = deterministic_action
         self.vecnormalize = vecnormalize
         self.name = name
@@ -200,7 +204,8 @@ class SB3Policy(Policy):
         return cls(model, stats, name=name or algorithm, deterministic=deterministic,
                    action_repeat=trained.action_repeat if trained else 1, trained=trained,
                    observation_history=trained.observation_history if trained else 1,
-                   deterministic_action=deterministic_action, algorithm=algorithm, residual=residual)
+                   deterministic_action=deterministic_action, algorithm=algorithm, residual=residual,
+                   residual_gate_deg=trained.residual_gate_deg if residual is not None and trained else None)
 
     def input_space(self, observation_space: Any) -> Any:
         """The space of the model's input for an env with ``observation_space``: that space, or
@@ -263,6 +268,8 @@ class SB3Policy(Policy):
             raise ValueError(f"policy {self.name!r}{source} does not fit the env: " + "; ".join(problems))
         if self.residual is not None:
             self.residual.check_env(env, env_id)
+        if self.residual_gate_deg is not None:
+            check_gate(observation_layout(env), self.residual_gate_deg)
 
     def normalize(self, obs: np.ndarray) -> np.ndarray:
         return _normalize_obs(self.vecnormalize, np.asarray(obs, dtype=np.float32))
@@ -280,10 +287,11 @@ class SB3Policy(Policy):
         resolved by ``agents.policies.expected_command.resolve``)."""
         return resolve(self.deterministic_action, env, self.model.action_space.shape[0])
 
-    def command(self, decision: Any, floor: np.ndarray, mode: str, offset: np.ndarray | float = 0.0) -> np.ndarray:
+    def command(self, decision: Any, floor: np.ndarray, mode: str, offset: np.ndarray | float = 0.0,
+                gain: np.ndarray | None = None) -> np.ndarray:
         """The env action (batched, float32) of a decision (``agents.policies.expected_command.command``;
-        ``mode`` from ``deterministic_mode``)."""
-        return command(decision, offset, floor, expected=mode == "expected")
+        ``mode`` from ``deterministic_mode``; ``gain``: a gated residual's, per row)."""
+        return command(decision, offset, floor, expected=mode == "expected", gain=gain, bound=RESIDUAL_BOUND)
 
     def act(self, obs: np.ndarray, env: Any = None) -> np.ndarray:
         rows = np.atleast_2d(obs).shape[0]
@@ -293,7 +301,10 @@ class SB3Policy(Policy):
         self._count += 1
         offset = 0.0 if self.residual is None else np.atleast_2d(self.residual.act(obs, env))
         floor = command_floor(env, self.model.action_space.shape[0])
-        action = self.command(self._decision, floor, self.deterministic_mode(env), offset)
+        gain = None
+        if self.residual_gate_deg is not None:
+            gain = gate_gain(obs, observation_layout(env), self.residual_gate_deg)
+        action = self.command(self._decision, floor, self.deterministic_mode(env), offset, gain)
         return action if np.ndim(obs) == 2 else action[0]
 
 

@@ -51,9 +51,10 @@ def _resolve(target: str) -> Callable[..., Any]:
 
 
 ENGINES: dict[str, Engine] = {
-    "sb3": Engine("sb3", "stable-baselines3 in this process, over the native vector env", "agents.training.sb3_engine:train_sb3",
-                  ("progress_bar",), None, True, lambda cfg: 0),
+    "sb3": Engine("sb3", "stable-baselines3 in this process, over the native vector env",
+                  "agents.training.sb3_engine:train_sb3", ("progress_bar",), None, True, lambda cfg: 0),
     "rllib": Engine("rllib", "RLlib PPO on Ray, sampling in env runner actors (address: the cluster to join)",
-                    "agents.training.rllib_engine:train_rllib", ("address",), "agents.training.rllib_engine:check_rllib_config",
-                    False, lambda cfg: int(cfg["rllib"]["num_env_runners"])),
+                    "agents.training.rllib_engine:train_rllib", ("address",),
+                    "agents.training.rllib_engine:check_rllib_config", False,
+                    lambda cfg: int(cfg["rllib"]["num_env_runners"])),
 }

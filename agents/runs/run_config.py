@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 from agents.baselines.registry import baseline_from_spec
 from agents.runs.algorithms import ALGORITHMS
 from agents.runs.engines import ENGINES
+from agents.runs.residual import GATE_ENTRY
 from slosh_gym.checks import (
     check_bool,
     check_int,
@@ -39,12 +40,15 @@ if TYPE_CHECKING:
 REPO = Path(__file__).resolve().parents[2]  # the source tree: agents/runs/ is two levels down
 
 DEFAULTS: dict[str, Any] = {
-    "engine": "sb3",  # sb3 (stable-baselines3, agents.training.sb3_engine) | rllib (RLlib PPO on Ray, agents.training.rllib_engine)
+    # sb3 (stable-baselines3, agents.training.sb3_engine) | rllib (RLlib PPO on Ray, agents.training.rllib_engine)
+    "engine": "sb3",
     # ppo | recurrent_ppo | sac | td3 (agents.runs.algorithms; rllib: ppo); hyperparameters in its section below
     "algorithm": "ppo",
     # residual.baseline: a baseline spec (baseline:NAME[@GAINS]) whose action the learned one is added to
-    # (agents.training.residual); null: the learned action alone
-    "residual": {"baseline": None},
+    # (agents.training.residual); null: the learned action alone. residual.gate_deg: the learned action scaled by
+    # min(1, attitude error / gate_deg), full authority far from the target, none at it (agents.runs.residual);
+    # null: no gate
+    "residual": {"baseline": None, "gate_deg": None},
     # the deterministic action of evaluations: expected (the expected physical command of the action
     # distribution, agents.policies.expected_command) | mean (its centre, clipped) | auto (expected, unless the env
     # observes its previous action with throttle components: mean); a model whose config.yaml predates this
@@ -198,7 +202,7 @@ def _off_policy(**extra: Check) -> dict[str, Any]:
 SCHEMA: dict[str, Any] = {
     "engine": _choice(ENGINES),
     "algorithm": _choice(ALGORITHMS),
-    "residual": {"baseline": _optional(_baseline_spec)},
+    "residual": {"baseline": _optional(_baseline_spec), "gate_deg": _optional(check_positive)},
     "deterministic_action": _choice(("auto", "expected", "mean")),
     "lstm": {"hidden_size": _count(1), "layers": _count(1)},
     "sac": _off_policy(ent_coef=_ent_coef, log_std_init=check_number),
@@ -294,6 +298,13 @@ def check_run_config(cfg: Mapping[str, Any]) -> dict[str, Any]:
     ENGINES[out["engine"]].check(out)
     observed = _check_env("env_kwargs", out["env_id"], out["env_kwargs"])
     progress = out["reward_shaping"]["progress_weight"]
+    gate = out["residual"]["gate_deg"]
+    if gate is not None and out["residual"]["baseline"] is None:
+        raise field_error("residual.gate_deg", "gates a residual policy: set residual.baseline too, or gate_deg: null",
+                          gate)
+    if gate is not None and GATE_ENTRY not in observed.names:
+        raise field_error("residual.gate_deg", f"reads the observation's {GATE_ENTRY!r} entry, which {out['env_id']} "
+                          f"does not observe (it observes {list(observed.names)})", gate)
     if progress > 0.0 and not set(PROGRESS_ERRORS) & set(observed.names):
         raise field_error("reward_shaping.progress_weight", f"must be 0 for {out['env_id']}, which observes no error "
                           f"angle ({' or '.join(PROGRESS_ERRORS)}; it observes {list(observed.names)})", progress)

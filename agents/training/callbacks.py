@@ -109,7 +109,8 @@ class PeriodicEval(_Every):
         t0 = time.time()
         pol = SB3Policy(self.model, statistics_of(self.training_env), action_repeat=self.cfg["action_repeat"],
                         observation_history=self.cfg["observation_history"], algorithm=self.cfg["algorithm"],
-                        residual=self.residual, deterministic_action=self.cfg["deterministic_action"])
+                        residual=self.residual, deterministic_action=self.cfg["deterministic_action"],
+                        residual_gate_deg=self.cfg["residual"]["gate_deg"])
         s = summarize(run_episodes(pol, self.cfg["env_id"], self.seeds, self.env_kwargs)[0])
         row = {"timesteps": self.num_timesteps, "wall_s": round(time.time() - self.started, 1),
                **{k: s[k] for k in EVAL_COLUMNS if k in s}}

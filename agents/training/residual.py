@@ -11,6 +11,10 @@ command of a Gaussian residual is ``expected_clip(b + mean, std, floor)`` (``age
 
 Evaluation (``agents.policies.SB3Policy``) adds the same baseline's action to every decision's
 command, each env step, as training did.
+
+``residual.gate_deg: G`` scales the residual by g = min(1, theta / G) of the observed attitude
+error before it is added, ``clip(b + g * clip(a, -2, 2), -1, 1)``: full authority far from the
+target, the baseline's command at it (``agents.policies.residual_gate``).
 """
 
 from __future__ import annotations
@@ -19,20 +23,25 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from agents.runs.residual import RESIDUAL_BOUND, check_gate, gate_gain, observation_layout
+
 if TYPE_CHECKING:
     from slosh_gym.envs.sb3 import SB3VecEnv
 
-RESIDUAL_BOUND = 2.0
 
 
-def residual_vec_env(venv: Any, spec: str) -> Any:
-    """``venv`` (an ``SB3VecEnv`` of a native vector env) stepped with baseline + action."""
+def residual_vec_env(venv: Any, spec: str, gate_deg: float | None = None) -> Any:
+    """``venv`` (an ``SB3VecEnv`` of a native vector env) stepped with baseline + action (gated
+    by the attitude error with ``gate_deg``)."""
     from gymnasium import spaces
     from stable_baselines3.common.vec_env import VecEnvWrapper
 
     from agents.policies.factory import load_policy
 
     baseline = load_policy(spec)
+    layout = observation_layout(venv.batch) if gate_deg is not None else None
+    if gate_deg is not None:
+        check_gate(layout, gate_deg)
 
     class ResidualAction(VecEnvWrapper):
         venv: SB3VecEnv
@@ -52,6 +61,8 @@ def residual_vec_env(venv: Any, spec: str) -> Any:
             if self._obs is None:
                 raise RuntimeError("step_async: the baseline acts on the last observation; call reset() first")
             base = self.baseline.act(self._obs, self.venv.batch)
+            if gate_deg is not None:  # actions come clipped to the action space: [-2, 2]
+                actions = gate_gain(self._obs, layout, gate_deg) * np.clip(actions, -RESIDUAL_BOUND, RESIDUAL_BOUND)
             self.venv.step_async(np.clip(base + actions, -1.0, 1.0).astype(np.float32))
 
         def step_wait(self) -> Any:

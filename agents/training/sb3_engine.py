@@ -114,7 +114,7 @@ def _make_vec(cfg: dict[str, Any]):
     if cfg["residual"]["baseline"] is not None:  # below everything: the baseline acts on every env step
         from agents.training.residual import residual_vec_env
 
-        venv = residual_vec_env(venv, cfg["residual"]["baseline"])
+        venv = residual_vec_env(venv, cfg["residual"]["baseline"], cfg["residual"]["gate_deg"])
     venv = VecMonitor(venv)
     if int(cfg["action_repeat"]) > 1:
         venv = action_repeat_wrapper(venv, int(cfg["action_repeat"]))

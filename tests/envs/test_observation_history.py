@@ -9,11 +9,11 @@ import pytest
 
 pytest.importorskip("stable_baselines3", reason="the 'train' extra (stable-baselines3, torch) is not installed")
 
-from agents.runs.envs import make_batch  # noqa: E402
 from stable_baselines3 import PPO  # noqa: E402
 
 from agents.cli import main_evaluate  # noqa: E402
 from agents.policies.sb3 import PPOPolicy  # noqa: E402
+from agents.runs.envs import make_batch  # noqa: E402
 from agents.runs.run_config import load_run_config  # noqa: E402
 from agents.training.sb3_engine import _make_vec  # noqa: E402
 from agents.training.train import train  # noqa: E402
