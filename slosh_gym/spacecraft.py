@@ -8,7 +8,7 @@ Python here is for building and inspecting; stepping runs entirely in the compil
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -17,46 +17,39 @@ import numpy as np
 from slosh_gym.checks import check_real_array
 from slosh_gym.config import SpacecraftConfig, load_spacecraft_config
 from slosh_gym.dynamics import layout as L
-from slosh_gym.dynamics import pendulum, reaction_wheel, spring_mass, tank
 from slosh_gym.dynamics.equations import energy_momentum, equations_of_motion, mass_properties
 from slosh_gym.dynamics.integrator import NON_FINITE, rk4_run, scratch_size
-from slosh_gym.dynamics.registry import EFFECTORS, PENDULUM, REACTION_WHEEL, SPRING_MASS, TANK, THRUSTER
+from slosh_gym.dynamics.registry import EFFECTORS
+
+SOURCE = next(t for t, kind in enumerate(EFFECTORS) if getattr(kind, "PROPELLANT_SOURCE", False))  # the tanks' type
 
 
 class DynamicsDivergedError(FloatingPointError):
     """The state stopped being finite during integration (the last finite state is kept)."""
 
 
-def spring_step_error(names: list[str], p: np.ndarray, ip: np.ndarray, x: np.ndarray, dt: float,
-                      step: str = "dt") -> str | None:
-    """What is wrong, if a spring mass's mode at the state ``x`` is beyond RK4's stability for
-    the step ``dt`` (``spring_mass.step_limits``), naming the first such spring mass (and, for a
-    batch's (p, x) with a leading axis, the sub-envs where it is); else None. No cost without
-    spring masses."""
-    if not names:
-        return None
-    limit, rate, mass = spring_mass.step_limits(p, ip, x)
-    bad = dt > limit
-    if not bad.any():
-        return None
-    rows, prefix = np.flatnonzero(bad.any(axis=-1)), ""
-    if x.ndim == 2:
-        i = int(rows[0])
-        limit, rate, mass, bad = limit[i], rate[i], mass[i], bad[i]
-        prefix = f"sub-envs {rows.tolist()} (first: {i}): "
-    j = int(np.flatnonzero(bad)[0])
-    return (f"{prefix}spring_masses[{j}] {names[j]!r}: its mode (|lambda| = {rate[j]:.4g} rad/s at {mass[j]:.4g} kg "
-            f"of slosh mass) needs an RK4 step below {limit[j]:.4g} s ({step}={dt}); use a smaller step, or "
-            "stiffness_scaling: mass, which keeps the analogy's mode frequency as the tank drains")
+def step_error(cfg: SpacecraftConfig, p: np.ndarray, ip: np.ndarray, x: np.ndarray, dt: float,
+               step: str = "dt") -> str | None:
+    """What is wrong, if an effector's mode at the state ``x`` is beyond RK4's stability for the
+    step ``dt`` (each type's ``step_error``: the spring masses'); else None. p, x: one
+    spacecraft's, or a batch's with a leading axis."""
+    for t, kind in enumerate(EFFECTORS):
+        entries = getattr(cfg, kind.CONFIG_FIELD)
+        if hasattr(kind, "step_error") and entries:
+            error = kind.step_error([e.name for e in entries], p, L.table(ip, t), x, dt, step)
+            if error:
+                return str(error)
+    return None
 
 
 def build_arrays(cfg: SpacecraftConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(ip, p, x0) of the compiled model for a validated config: each effector type packs its
     own config section into the blocks the layout tables give it."""
-    tank_index = {t.name: i for i, t in enumerate(cfg.tanks)}
+    tanks = getattr(cfg, EFFECTORS[SOURCE].CONFIG_FIELD)
+    tank_index = {t.name: i for i, t in enumerate(tanks)}
     groups = [getattr(cfg, kind.CONFIG_FIELD) for kind in EFFECTORS]
     links = [[kind.link(c, tank_index) for c in group] for kind, group in zip(EFFECTORS, groups, strict=True)]
-    ip = L.build_ip(EFFECTORS, links, len(cfg.tanks), cfg.depletion == "fully_coupled")
+    ip = L.build_ip(EFFECTORS, links, len(tanks), cfg.depletion == "fully_coupled")
     n_p, n_x, _ = L.sizes(ip, EFFECTORS)
     p = np.zeros(n_p)
     x = np.zeros(n_x)
@@ -99,6 +92,22 @@ def state_block(ip: np.ndarray, t: int, size: int) -> np.ndarray:
     return (L.table(ip, t)[:, L.ROW_X, None] + np.arange(size)).astype(np.int64)
 
 
+def state_view(ip: np.ndarray, t: int) -> np.ndarray:
+    """Indices into x of what ``Spacecraft.effector_blocks`` shows of type t: (n, X_SIZE) of
+    its states, or (n,) of the one its module names as ``X_VIEW``."""
+    kind = EFFECTORS[t]
+    block = state_block(ip, t, kind.X_SIZE)
+    view: int | None = getattr(kind, "X_VIEW", None)
+    return block if view is None else block[:, view]
+
+
+# the inspection views the effector modules define (``VIEWS``: functions of (p, x, rows), rows
+# their type's ``layout.table``), by name, with their type index: ``Spacecraft.<name>()``
+VIEWS = {name: (t, getattr(kind, name)) for t, kind in enumerate(EFFECTORS) for name in getattr(kind, "VIEWS", ())}
+# the inputs the actuated types take (``INPUT``: the keyword of ``Spacecraft.set_inputs``)
+INPUTS = {kind.INPUT: t for t, kind in enumerate(EFFECTORS) if hasattr(kind, "INPUT")}
+
+
 class Spacecraft:
     """A configured spacecraft with its current state.
 
@@ -123,21 +132,11 @@ class Spacecraft:
         self.config = config
         self.ip, self.p, self.x0 = ip, p, x0
         self.x = self.x0.copy()
-        self.n_pendulums = len(self.config.pendulums)
-        self.n_tanks = len(self.config.tanks)
-        self.n_thrusters = len(self.config.thrusters)
-        self.n_spring_masses = len(self.config.spring_masses)
-        self._spring_names = [c.name for c in self.config.spring_masses]
-        self.n_wheels = len(self.config.reaction_wheels)
+        self.counts = {kind.CONFIG_FIELD: len(getattr(config, kind.CONFIG_FIELD)) for kind in EFFECTORS}
         self.u = np.zeros(self.ip[L.IP_N_U])
-        self._u_throttle = L.input_offsets(self.ip, THRUSTER)
-        self._u_wheel = L.input_offsets(self.ip, REACTION_WHEEL)
-        # indices into x of each effector type's integrated states
-        self._x_index = {"pendulums": state_block(self.ip, PENDULUM, pendulum.X_SIZE),
-                         "tanks": state_block(self.ip, TANK, tank.X_SIZE)[:, tank.X_TANK_MASS],
-                         "spring_masses": state_block(self.ip, SPRING_MASS, spring_mass.X_SIZE),
-                         "reaction_wheels": state_block(self.ip, REACTION_WHEEL,
-                                                        reaction_wheel.X_SIZE)[:, reaction_wheel.X_RW_OMEGA]}
+        self._u_index = {name: L.input_offsets(self.ip, t) for name, t in INPUTS.items()}
+        # indices into x of each effector type's states, by config section (``effector_blocks``)
+        self._x_index = {kind.CONFIG_FIELD: state_view(self.ip, t) for t, kind in enumerate(EFFECTORS) if kind.X_SIZE}
         self.scratch = np.empty(scratch_size(self.ip, self.x.shape[0], self.u.shape[0]))  # for rk4_run
         self.time = 0.0
 
@@ -147,28 +146,33 @@ class Spacecraft:
         self.x[:] = self.x0
         self.time = 0.0
 
-    def set_inputs(self, torque_B: Any = None, throttle: Any = None, wheel_torque: Any = None) -> None:
-        """Hold an external torque L_B [N m], thruster throttles in [0, 1] and reaction-wheel
-        motor torque commands [N m] (limited by the core: ``reaction_wheel.limit_input``) from now on."""
+    def set_inputs(self, torque_B: Any = None, **inputs: Any) -> None:
+        """Hold an external torque L_B [N m] and the actuated effectors' inputs from now on, by the
+        keyword their module names (``INPUT``): ``throttle`` of the thrusters in [0, 1],
+        ``wheel_torque`` of the reaction wheels [N m] (limited by the core: ``reaction_wheel.limit_input``)."""
         if torque_B is not None:
             self.u[L.U_TORQUE_B:L.U_TORQUE_B + 3] = _finite_vector("torque_B", torque_B, 3)
-        if throttle is not None:
-            th = _finite_vector("throttle", throttle, self.n_thrusters)
-            if np.any(th < 0.0) or np.any(th > 1.0):
-                raise ValueError(f"throttle: must lie in [0, 1] (got {th.tolist()})")
-            self.u[self._u_throttle] = th
-        if wheel_torque is not None:
-            self.u[self._u_wheel] = _finite_vector("wheel_torque", wheel_torque, self.n_wheels)
+        for name, value in inputs.items():
+            if name not in INPUTS:
+                raise TypeError(f"set_inputs: unknown input {name!r} (inputs: torque_B, {', '.join(INPUTS)})")
+            if value is None:
+                continue
+            kind = EFFECTORS[INPUTS[name]]
+            values = _finite_vector(name, value, self.counts[kind.CONFIG_FIELD])
+            low, high = getattr(kind, "INPUT_BOUNDS", (-math.inf, math.inf))
+            if np.any(values < low) or np.any(values > high):
+                raise ValueError(f"{name}: must lie in [{low:g}, {high:g}] (got {values.tolist()})")
+            self.u[self._u_index[name]] = values
 
-    def step(self, dt: float, n_steps: int = 1, torque_B: Any = None, throttle: Any = None,
-             wheel_torque: Any = None) -> None:
-        """Advance n_steps RK4 steps of dt [s] with the inputs held (compiled loop)."""
+    def step(self, dt: float, n_steps: int = 1, torque_B: Any = None, **inputs: Any) -> None:
+        """Advance n_steps RK4 steps of dt [s] with the inputs held (compiled loop; inputs as for
+        ``set_inputs``)."""
         if not (dt > 0.0 and math.isfinite(dt)):
             raise ValueError(f"dt: must be a finite number > 0 (got {dt!r})")
         if int(n_steps) != n_steps or n_steps < 0:
             raise ValueError(f"n_steps: must be a whole number >= 0 (got {n_steps!r})")
-        self.set_inputs(torque_B, throttle, wheel_torque)
-        stiff = spring_step_error(self._spring_names, self.p, self.ip, self.x, dt)
+        self.set_inputs(torque_B, **inputs)
+        stiff = step_error(self.config, self.p, self.ip, self.x, dt)
         if stiff:
             raise ValueError(stiff)
         start = self.x.copy()
@@ -179,7 +183,7 @@ class Spacecraft:
                 f"state became non-finite within {n_steps} steps of dt={dt} from t={self.time}; "
                 "state restored to the start of the call (stiff damping needs a smaller dt)"
             )
-        stiff = spring_step_error(self._spring_names, self.p, self.ip, self.x, dt)  # its tank drained in the call
+        stiff = step_error(self.config, self.p, self.ip, self.x, dt)  # its tank drained in the call
         if stiff:
             self.x[:] = start
             raise DynamicsDivergedError(f"{stiff}; the slosh mass drained within {n_steps} steps from "
@@ -187,9 +191,9 @@ class Spacecraft:
         self.time += dt * n_steps
 
     def effector_blocks(self, vec: np.ndarray) -> dict[str, np.ndarray]:
-        """The effector states of an x-shaped vector (x itself, or xdot) by config section:
-        pendulums (N, 5) phi, theta, phiDot, thetaDot, mass; tanks (N,) propellant mass;
-        spring_masses (N, 3) rho, rhoDot, mass; reaction_wheels (N,) Omega. Copies."""
+        """The effector states of an x-shaped vector (x itself, or xdot) by config section, as
+        each type's ``X_VIEW`` says: pendulums (N, 5) phi, theta, phiDot, thetaDot, mass; tanks
+        (N,) propellant mass; spring_masses (N, 3) rho, rhoDot, mass; reaction_wheels (N,) Omega. Copies."""
         return {name: vec[index] for name, index in self._x_index.items()}
 
     def derivatives(self) -> np.ndarray:
@@ -233,47 +237,18 @@ class Spacecraft:
     def v_BN_N(self) -> np.ndarray:
         return self.x[L.X_V_BN_N:L.X_V_BN_N + 3].copy()
 
-    def pendulum_states(self) -> np.ndarray:
-        """(N, 5): phi, theta [rad], phiDot, thetaDot [rad/s], mass [kg]."""
-        return self.x[self._x_index["pendulums"]]
-
-    def pendulum_frames(self) -> np.ndarray:
-        """(N, 3, 3): current P0 frames, rows pHat_01..03 in B (re-based by frame resets)."""
-        frames = L.table(self.ip, PENDULUM)[:, L.ROW_C, None] + np.arange(pendulum.C_SIZE)
-        return self.x[frames].reshape(-1, 3, 3)
-
-    def slosh_positions(self) -> tuple[np.ndarray, np.ndarray]:
-        """(l_j, l'_j): each slosh mass's position relative to its hinge and its body-frame
-        velocity, (N, 3) in B components — continuous across frame resets."""
-        st = self.pendulum_states()
-        frames = self.pendulum_frames()
-        lengths = self.p[L.table(self.ip, PENDULUM)[:, L.ROW_P] + pendulum.P_PEND_L]
-        pos = np.zeros((self.n_pendulums, 3))
-        vel = np.zeros((self.n_pendulums, 3))
-        for j in range(self.n_pendulums):
-            phi, th, phid, thd = st[j, :4]
-            lhat = np.array([math.cos(phi) * math.cos(th), math.sin(phi) * math.cos(th), -math.sin(th)])
-            e_phi = np.array([-math.sin(phi) * math.cos(th), math.cos(phi) * math.cos(th), 0.0])
-            e_th = np.array([-math.cos(phi) * math.sin(th), -math.sin(phi) * math.sin(th), -math.cos(th)])
-            pos[j] = lengths[j] * frames[j].T @ lhat
-            vel[j] = lengths[j] * frames[j].T @ (phid * e_phi + thd * e_th)
-        return pos, vel
-
-    def spring_mass_states(self) -> np.ndarray:
-        """(N, 3): rho [m], rhoDot [m/s], mass [kg] of each spring slosh mass."""
-        return self.x[self._x_index["spring_masses"]]
-
-    def wheel_speeds(self) -> np.ndarray:
-        """Reaction-wheel speeds relative to B [rad/s]."""
-        return self.x[self._x_index["reaction_wheels"]]
-
-    def tank_masses(self) -> np.ndarray:
-        """Propellant in each tank not held by slosh masses [kg]."""
-        return self.x[self._x_index["tanks"]]
+    def __getattr__(self, name: str) -> Callable[[], Any]:
+        """The effector modules' inspection views (``VIEWS``) as methods, e.g. ``pendulum_states()``,
+        ``slosh_positions()``, ``wheel_speeds()``, ``tank_masses()``."""
+        if name not in VIEWS:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        t, view = VIEWS[name]
+        return lambda: view(self.p, self.x, L.table(self.ip, t))
 
     def propellant_masses(self) -> np.ndarray:
         """Total propellant per tank: own mass plus its tank-fed (slosh) masses [kg]."""
-        total = self.tank_masses()
+        rows = L.table(self.ip, SOURCE)
+        total = self.x[rows[:, L.ROW_X] + EFFECTORS[SOURCE].X_MASS]
         for tank_index, x_mass, *_ in L.fed_table(self.ip):
             if tank_index >= 0:
                 total[tank_index] += self.x[x_mass]

@@ -8,9 +8,10 @@ from typing import Any
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from slosh_gym.config import CYLINDER_MODELS, load_spacecraft_config, to_dict
+from slosh_gym.config import load_spacecraft_config, to_dict
 from slosh_gym.dynamics.attitude import mrp_to_dcm
 from slosh_gym.dynamics.layout import G0
+from slosh_gym.dynamics.tank import CYLINDER_MODELS
 from slosh_gym.simulate import relative_change
 from slosh_gym.spacecraft import Spacecraft
 

@@ -180,6 +180,12 @@ def input_offsets(ip: np.ndarray, t: int) -> np.ndarray:
     return np.array([u_of(ip, t, j) for j in range(len(table(ip, t)))], dtype=np.int64)
 
 
+def block(rows: np.ndarray, column: int, size: int) -> np.ndarray:
+    """(n, size) indices of the blocks that start at ``rows[:, column]`` (a ``table``'s ROW_X,
+    ROW_C or ROW_P), for Python callers."""
+    return (rows[:, column, None] + np.arange(size)).astype(np.int64)
+
+
 def fed_table(ip: np.ndarray) -> np.ndarray:
     """(n_fed, FED_SIZE) view of the tank-fed rows, for Python callers."""
     return ip[ip[IP_FED]:ip[IP_FED] + FED_SIZE * ip[IP_N_FED]].reshape(-1, FED_SIZE)

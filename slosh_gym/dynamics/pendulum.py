@@ -32,9 +32,24 @@ a, b, c in Eqs. 77, 78) and it adds the full point-mass blocks to the hub's mass
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
+from slosh_gym.checks import (
+    check_at_rest_if_locked,
+    check_bool,
+    check_damping,
+    check_frame,
+    check_keys,
+    check_name,
+    check_number,
+    check_positive,
+    check_vec3,
+    field_error,
+)
+from slosh_gym.dynamics import layout as L
 from slosh_gym.dynamics import moving_mass
 from slosh_gym.dynamics import vec3 as v
 from slosh_gym.dynamics.jit import inline as jit
@@ -100,12 +115,6 @@ def kinematics(p, po, x, xo, fo):
     )
     r_PcB = v.add(v.load3(p, po + P_PEND_D), l_vec)
     return length, ct, st, e_phi, e_th, r_PcB, l_prime, l_pp0
-
-
-@jit
-def cached_motion(w, wo):
-    """(r_PcB, l') of the current evaluation, stored by ``system_terms``."""
-    return v.load3(w, wo + W_MOTION), v.load3(w, wo + W_MOTION + 3)
 
 
 @jit
@@ -243,6 +252,38 @@ def post_step(p, po, x, xo, co, emptied):
     reset_frame(p, po, x, xo, co)
 
 
+# --- inspection (Python): ``Spacecraft.<view>()`` --------------------------------------------------
+VIEWS = ("pendulum_states", "pendulum_frames", "slosh_positions")
+
+
+def pendulum_states(p: np.ndarray, x: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """(N, 5): phi, theta [rad], phiDot, thetaDot [rad/s], mass [kg]."""
+    return x[L.block(rows, L.ROW_X, X_SIZE)]
+
+
+def pendulum_frames(p: np.ndarray, x: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """(N, 3, 3): current P0 frames, rows pHat_01..03 in B (re-based by frame resets)."""
+    return x[L.block(rows, L.ROW_C, C_SIZE)].reshape(-1, 3, 3)
+
+
+def slosh_positions(p: np.ndarray, x: np.ndarray, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(l_j, l'_j): each slosh mass's position relative to its hinge and its body-frame
+    velocity, (N, 3) in B components — continuous across frame resets (Eqs. 36, 37)."""
+    st = pendulum_states(p, x, rows)
+    frames = pendulum_frames(p, x, rows)
+    lengths = p[rows[:, L.ROW_P] + P_PEND_L]
+    pos = np.zeros((len(rows), 3))
+    vel = np.zeros((len(rows), 3))
+    for j in range(len(rows)):
+        phi, th, phid, thd = st[j, :4]
+        lhat = np.array([math.cos(phi) * math.cos(th), math.sin(phi) * math.cos(th), -math.sin(th)])
+        e_phi = np.array([-math.sin(phi) * math.cos(th), math.cos(phi) * math.cos(th), 0.0])
+        e_th = np.array([-math.cos(phi) * math.sin(th), -math.sin(phi) * math.sin(th), -math.cos(th)])
+        pos[j] = lengths[j] * frames[j].T @ lhat
+        vel[j] = lengths[j] * frames[j].T @ (phid * e_phi + thd * e_th)
+    return pos, vel
+
+
 def link(cfg, tank_index):
     """The tank this slosh mass is propellant of (-1: none)."""
     return -1 if cfg.tank is None else tank_index[cfg.tank]
@@ -259,3 +300,64 @@ def pack(cfg, p, x, c):
     p[P_PEND_LOCKED] = 1.0 if cfg.locked else 0.0
     x[:] = cfg.phi, cfg.theta, cfg.phi_dot, cfg.theta_dot, cfg.mass
     c[:] = frame.ravel()
+
+
+# --- config section ``pendulums`` (docs/spacecraft_schema.md) ----------------------------------------
+
+
+@dataclass(frozen=True)
+class PendulumConfig:
+    name: str
+    tank: str | None  # name of the tank whose propellant this slosh mass is
+    length: float  # rod length l [m]
+    mass: float  # slosh mass [kg]
+    d: tuple[float, float, float]  # hinge point r_TB_B [m]
+    pHat_0: tuple[tuple[float, ...], ...]  # rows pHat_01, pHat_02, pHat_03 in B
+    damping: tuple[tuple[float, ...], ...]  # D in P0 components [N s/m], symmetric PSD
+    phi: float = 0.0  # [rad]
+    theta: float = 0.0  # [rad]
+    phi_dot: float = 0.0  # [rad/s]
+    theta_dot: float = 0.0  # [rad/s]
+    locked: bool = False  # held at rest on pHat_01, a point mass fixed in B (the rigid reference)
+
+
+CONFIG = PendulumConfig
+# the YAML name of each PendulumConfig.pHat_0 row
+FRAME_KEYS = ("pHat_01", "pHat_02", "pHat_03")
+
+
+def parse_config(p: str, d: Any) -> PendulumConfig:
+    """The pendulums entry at path ``p`` (e.g. ``pendulums[0]``), checked."""
+    allowed = {"name", "tank", "length", "mass", "d", *FRAME_KEYS, "damping", "phi", "theta", "phi_dot", "theta_dot",
+               "locked"}
+    d = check_keys(p, d, allowed, {"name", "length", "mass", "d"})
+    eye = np.eye(3)
+    frame = check_frame(f"{p}.pHat_0", [d.get(key, eye[i]) for i, key in enumerate(FRAME_KEYS)])
+    theta = check_number(f"{p}.theta", d.get("theta", 0.0))
+    if abs(math.cos(theta)) < 1e-6:
+        raise field_error(f"{p}.theta", "must not be +-90 deg (rotate pHat_0 instead)", theta)
+    tank = d.get("tank")
+    locked = check_bool(f"{p}.locked", d.get("locked", False))
+    motion = {key: check_number(f"{p}.{key}", d.get(key, 0.0)) for key in ("phi", "phi_dot", "theta_dot")}
+    check_at_rest_if_locked(p, locked, {**motion, "theta": theta})
+    return PendulumConfig(
+        name=check_name(f"{p}.name", d["name"]),
+        tank=None if tank is None else check_name(f"{p}.tank", tank),
+        length=check_positive(f"{p}.length", d["length"]),
+        mass=check_positive(f"{p}.mass", d["mass"]),
+        d=check_vec3(f"{p}.d", d["d"]),
+        pHat_0=frame,
+        damping=check_damping(f"{p}.damping", d.get("damping", 0.0)),
+        phi=check_number(f"{p}.phi", d.get("phi", 0.0)),
+        theta=theta,
+        phi_dot=check_number(f"{p}.phi_dot", d.get("phi_dot", 0.0)),
+        theta_dot=check_number(f"{p}.theta_dot", d.get("theta_dot", 0.0)),
+        locked=locked,
+    )
+
+
+def config_entry(entry: dict[str, Any]) -> dict[str, Any]:
+    """The schema form of an entry's plain field dict: pHat_0 as its rows pHat_01..03."""
+    out = dict(entry)
+    out.update(zip(FRAME_KEYS, out.pop("pHat_0"), strict=True))
+    return out

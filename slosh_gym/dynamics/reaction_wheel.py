@@ -26,7 +26,13 @@ overshoot the max speed by one step's speed change.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import Any
 
+import numpy as np
+
+from slosh_gym.checks import check_keys, check_name, check_non_negative, check_number, check_positive, check_unit
+from slosh_gym.dynamics import layout as L
 from slosh_gym.dynamics import vec3 as v
 from slosh_gym.dynamics.jit import inline as jit
 
@@ -42,8 +48,10 @@ P_RW_COULOMB = 7
 P_SIZE = 8
 X_RW_OMEGA = 0  # wheel speed relative to B [rad/s]
 X_SIZE = 1
+X_VIEW = X_RW_OMEGA  # what ``Spacecraft.effector_blocks`` shows
 C_SIZE = 0
 U_SIZE = 1  # motor torque command [N m]
+INPUT = "wheel_torque"  # its keyword in ``Spacecraft.set_inputs`` (any finite value: the core limits it)
 W_TORQUE = 0  # scratch: the torque on the wheel u + f of this evaluation
 W_SIZE = 1
 OMEGA_LIMIT_CYCLE = 1e-4  # [rad/s], below which the friction ramps linearly to zero
@@ -103,6 +111,14 @@ def momentum_terms(p, po, x, xo, co, link, omega, mdot):
     return 0.0, v.ZERO3, v.ZERO3, v.scale(h_w, gs), h_w * (x[xo + X_RW_OMEGA] + 2.0 * v.dot(gs, omega))
 
 
+VIEWS = ("wheel_speeds",)
+
+
+def wheel_speeds(p: np.ndarray, x: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """Reaction-wheel speeds relative to B [rad/s] (``Spacecraft.wheel_speeds()``)."""
+    return x[rows[:, L.ROW_X] + X_RW_OMEGA]
+
+
 def link(cfg, tank_index):
     return -1
 
@@ -116,3 +132,38 @@ def pack(cfg, p, x, c):
     p[P_RW_VISCOUS] = cfg.viscous_friction
     p[P_RW_COULOMB] = cfg.coulomb_friction
     x[X_RW_OMEGA] = cfg.speed
+
+
+# --- config section ``reaction_wheels`` (docs/spacecraft_schema.md) ----------------------------------------
+
+
+@dataclass(frozen=True)
+class ReactionWheelConfig:
+    name: str
+    spin_axis: tuple[float, float, float]  # unit spin axis gsHat_B
+    spin_inertia: float  # Js about the spin axis [kg m^2]
+    max_torque: float  # motor torque limit [N m]
+    max_speed: float  # speed beyond which it is not driven further [rad/s]
+    viscous_friction: float = 0.0  # [N m s]
+    coulomb_friction: float = 0.0  # [N m]
+    speed: float = 0.0  # initial speed relative to B [rad/s]
+
+
+CONFIG = ReactionWheelConfig
+
+
+def parse_config(p: str, d: Any) -> ReactionWheelConfig:
+    """The reaction_wheels entry at path ``p`` (e.g. ``reaction_wheels[0]``), checked."""
+    d = check_keys(p, d, {"name", "spin_axis", "spin_inertia", "max_torque", "max_speed", "viscous_friction",
+                          "coulomb_friction", "speed"},
+                   {"name", "spin_axis", "spin_inertia", "max_torque", "max_speed"})
+    return ReactionWheelConfig(
+        name=check_name(f"{p}.name", d["name"]),
+        spin_axis=check_unit(f"{p}.spin_axis", d["spin_axis"]),
+        spin_inertia=check_positive(f"{p}.spin_inertia", d["spin_inertia"]),
+        max_torque=check_positive(f"{p}.max_torque", d["max_torque"]),
+        max_speed=check_positive(f"{p}.max_speed", d["max_speed"]),
+        viscous_friction=check_non_negative(f"{p}.viscous_friction", d.get("viscous_friction", 0.0)),
+        coulomb_friction=check_non_negative(f"{p}.coulomb_friction", d.get("coulomb_friction", 0.0)),
+        speed=check_number(f"{p}.speed", d.get("speed", 0.0)),
+    )

@@ -32,8 +32,23 @@ back at rest at r_PB.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Any
+
 import numpy as np
 
+from slosh_gym.checks import (
+    check_at_rest_if_locked,
+    check_bool,
+    check_keys,
+    check_name,
+    check_non_negative,
+    check_number,
+    check_positive,
+    check_unit,
+    check_vec3,
+    field_error,
+)
 from slosh_gym.dynamics import layout as L
 from slosh_gym.dynamics import moving_mass
 from slosh_gym.dynamics import vec3 as v
@@ -170,13 +185,11 @@ def pack(cfg, p, x, c):
 RK4_STABLE = 2.78
 
 
-def step_limits(p: np.ndarray, ip: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def step_limits(p: np.ndarray, rows: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(largest stable RK4 step [s], |lambda| [1/s], mass [kg]) of every spring mass's mode
     m rho'' + c rho' + k rho = 0 at the state ``x`` (p, x: one spacecraft's, or a batch's with a
-    leading axis); inf for a massless or locked spring mass, which has no dynamics."""
-    from slosh_gym.dynamics.registry import SPRING_MASS
-
-    rows = L.table(ip, SPRING_MASS)
+    leading axis; rows: the spring masses' ``layout.table``); inf for a massless or locked spring
+    mass, which has no dynamics."""
     po, xo = rows[:, L.ROW_P] & L.OFFSET_MASK, rows[:, L.ROW_X] & L.OFFSET_MASK
     m = x[..., xo + X_SPRING_MASS]
     m_ref = p[..., po + P_SPRING_M_REF]
@@ -188,3 +201,77 @@ def step_limits(p: np.ndarray, ip: np.ndarray, x: np.ndarray) -> tuple[np.ndarra
         rate = np.where(half * half > k / m, half + np.sqrt(np.maximum(half * half - k / m, 0.0)), np.sqrt(k / m))
         rate = np.where((m > 0.0) & (p[..., po + P_SPRING_LOCKED] == 0.0), rate, 0.0)
         return np.where(rate > 0.0, RK4_STABLE / rate, np.inf), rate, m
+
+
+def step_error(names: list[str], p: np.ndarray, rows: np.ndarray, x: np.ndarray, dt: float,
+               step: str = "dt") -> str | None:
+    """What is wrong, if a spring mass's mode at the state ``x`` is beyond RK4's stability for
+    the step ``dt`` (``step_limits``), naming the first such spring mass (and, for a batch's
+    (p, x) with a leading axis, the sub-envs where it is); else None."""
+    limit, rate, mass = step_limits(p, rows, x)
+    bad = dt > limit
+    if not bad.any():
+        return None
+    bad_rows, prefix = np.flatnonzero(bad.any(axis=-1)), ""
+    if x.ndim == 2:
+        i = int(bad_rows[0])
+        limit, rate, mass, bad = limit[i], rate[i], mass[i], bad[i]
+        prefix = f"sub-envs {bad_rows.tolist()} (first: {i}): "
+    j = int(np.flatnonzero(bad)[0])
+    return (f"{prefix}spring_masses[{j}] {names[j]!r}: its mode (|lambda| = {rate[j]:.4g} rad/s at {mass[j]:.4g} kg "
+            f"of slosh mass) needs an RK4 step below {limit[j]:.4g} s ({step}={dt}); use a smaller step, or "
+            "stiffness_scaling: mass, which keeps the analogy's mode frequency as the tank drains")
+
+
+VIEWS = ("spring_mass_states",)
+
+
+def spring_mass_states(p: np.ndarray, x: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """(N, 3): rho [m], rhoDot [m/s], mass [kg] of each spring slosh mass."""
+    return x[L.block(rows, L.ROW_X, X_SIZE)]
+
+
+# --- config section ``spring_masses`` (docs/spacecraft_schema.md) ----------------------------------------
+
+
+@dataclass(frozen=True)
+class SpringMassConfig:
+    name: str
+    tank: str | None  # name of the tank whose propellant this slosh mass is
+    mass: float  # slosh mass [kg]
+    r_PB_B: tuple[float, float, float]  # rest point, from B [m]
+    direction: tuple[float, float, float]  # unit direction pHat of the motion
+    stiffness: float  # k [N/m]
+    damping: float = 0.0  # c [N s/m]
+    rho: float = 0.0  # displacement from the rest point along pHat [m]
+    rho_dot: float = 0.0  # [m/s]
+    stiffness_scaling: str = "fixed"  # fixed (Basilisk) | mass: k and c scale with mass / this mass
+    locked: bool = False  # held at its rest point, a point mass fixed in B (the rigid reference)
+
+
+CONFIG = SpringMassConfig
+
+
+def parse_config(p: str, d: Any) -> SpringMassConfig:
+    """The spring_masses entry at path ``p`` (e.g. ``spring_masses[0]``), checked."""
+    d = check_keys(p, d, {"name", "tank", "mass", "r_PB_B", "direction", "stiffness", "damping", "rho", "rho_dot",
+                          "stiffness_scaling", "locked"}, {"name", "mass", "r_PB_B", "direction", "stiffness"})
+    scaling = d.get("stiffness_scaling", "fixed")
+    if scaling not in ("fixed", "mass"):
+        raise field_error(f"{p}.stiffness_scaling", "must be fixed or mass", scaling)
+    tank = d.get("tank")
+    locked = check_bool(f"{p}.locked", d.get("locked", False))
+    check_at_rest_if_locked(p, locked, {key: check_number(f"{p}.{key}", d.get(key, 0.0)) for key in ("rho", "rho_dot")})
+    return SpringMassConfig(
+        name=check_name(f"{p}.name", d["name"]),
+        tank=None if tank is None else check_name(f"{p}.tank", tank),
+        mass=check_positive(f"{p}.mass", d["mass"]),
+        r_PB_B=check_vec3(f"{p}.r_PB_B", d["r_PB_B"]),
+        direction=check_unit(f"{p}.direction", d["direction"]),
+        stiffness=check_positive(f"{p}.stiffness", d["stiffness"]),
+        damping=check_non_negative(f"{p}.damping", d.get("damping", 0.0)),
+        rho=check_number(f"{p}.rho", d.get("rho", 0.0)),
+        rho_dot=check_number(f"{p}.rho_dot", d.get("rho_dot", 0.0)),
+        stiffness_scaling=scaling,
+        locked=locked,
+    )

@@ -9,8 +9,23 @@ zero in update-only mode, so the same code gives Eqs. 31/53 and Eqs. 54/55.
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
 import numpy as np
 
+from slosh_gym.checks import (
+    check_keys,
+    check_name,
+    check_non_negative,
+    check_positive,
+    check_unit,
+    check_vec3,
+    field_error,
+)
+from slosh_gym.dynamics import layout as L
 from slosh_gym.dynamics import moving_mass
 from slosh_gym.dynamics import vec3 as v
 from slosh_gym.dynamics.jit import inline as jit
@@ -18,6 +33,7 @@ from slosh_gym.dynamics.tank_models import EMPTYING, TANK_MODEL_NAMES, fuel_dens
 
 CONFIG_FIELD = "tanks"
 TANK_FED = False
+PROPELLANT_SOURCE = True  # instance i is tank i: the propellant the tank-fed masses and thrusters draw on
 # p: r_TB_B(3), k3_B(3) symmetry axis, radius, length, rho, capacity; the link is the model id
 P_TANK_R_TB = 0
 P_TANK_K3 = 3
@@ -29,9 +45,12 @@ P_SIZE = 10
 # x: propellant mass not held by slosh masses
 X_TANK_MASS = 0
 X_SIZE = 1
+X_MASS = X_TANK_MASS
+X_VIEW = X_TANK_MASS  # what ``Spacecraft.effector_blocks`` shows
 C_SIZE = 0
 U_SIZE = 0
 W_SIZE = 9  # scratch: r_FcB, r', r'' of one derivative evaluation
+W_MOTION = 0  # r_FcB, r' (for the feed-line torque)
 
 
 @jit
@@ -60,12 +79,6 @@ def mass_props(p, po, x, xo, co, model):
     m = x[xo + X_TANK_MASS]
     r, _, _, i_fc, _ = fuel_state(p, po, model, m, 0.0)
     return m, v.scale(m, r), v.madd(i_fc, v.mscale(m, v.tilde_tilde_t(r)))
-
-
-@jit
-def cached_motion(w, wo):
-    """(r_FcB, r', r'') stored by ``system_terms`` in this evaluation."""
-    return v.load3(w, wo), v.load3(w, wo + 3), v.load3(w, wo + 6)
 
 
 @jit
@@ -110,6 +123,14 @@ def derivatives(p, po, x, xo, co, model, u, uo, w, wo, rDDot_BN_B, omegaDot_BN_B
     xdot[xo + X_TANK_MASS] = mdot
 
 
+VIEWS = ("tank_masses",)
+
+
+def tank_masses(p: np.ndarray, x: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """Propellant in each tank not held by slosh masses [kg] (``Spacecraft.tank_masses()``)."""
+    return x[rows[:, L.ROW_X] + X_TANK_MASS]
+
+
 def link(cfg, tank_index):
     """The tank model's id (``tank_models.TANK_MODEL_NAMES``)."""
     return TANK_MODEL_NAMES.index(cfg.model)
@@ -128,3 +149,59 @@ def pack(cfg, p, x, c):
     p[P_TANK_RHO] = fuel_density(model, cfg.radius, cfg.length, cfg.capacity)
     p[P_TANK_CAPACITY] = cfg.capacity
     x[X_TANK_MASS] = cfg.propellant_mass
+
+
+# --- config section ``tanks`` (docs/spacecraft_schema.md) ----------------------------------------
+
+
+@dataclass(frozen=True)
+class TankConfig:
+    name: str
+    model: str  # one of TANK_MODEL_NAMES
+    r_TB_B: tuple[float, float, float]  # tank centre [m]
+    axis: tuple[float, float, float]  # unit symmetry axis; emptying: centre -> outlet
+    radius: float  # [m]
+    length: float  # full length along the axis [m]: a cylinder's, a sphere's diameter 2 radius
+    capacity: float  # propellant mass when full [kg]
+    propellant_mass: float  # initial propellant not held by slosh masses [kg]
+
+
+CONFIG = TankConfig
+CYLINDER_MODELS = ("uniform_burn", "centrifugal_burn")
+
+
+def _tank_length(p: str, model: str, radius: float, d: Mapping[str, Any]) -> float:
+    """A cylinder's length (required, > 0); a sphere's is its diameter (if given, it must be 2 radius)."""
+    if model in CYLINDER_MODELS:
+        if "length" not in d:
+            raise ValueError(f"{p}.length: required for the {model} model")
+        return check_positive(f"{p}.length", d["length"])
+    diameter = 2.0 * radius
+    if "length" in d:
+        length = check_positive(f"{p}.length", d["length"])
+        if not math.isclose(length, diameter, rel_tol=1e-9):
+            raise field_error(f"{p}.length", f"a spherical ({model}) tank's length is its diameter "
+                                             f"2 radius = {diameter!r}; leave it out", length)
+    return diameter
+
+
+def parse_config(p: str, d: Any) -> TankConfig:
+    """The tanks entry at path ``p`` (e.g. ``tanks[0]``), checked."""
+    d = check_keys(p, d, {"name", "model", "r_TB_B", "axis", "radius", "length", "capacity", "propellant_mass"},
+                   {"name", "model", "radius", "capacity", "propellant_mass"})
+    model = d["model"]
+    if not isinstance(model, str) or model not in TANK_MODEL_NAMES:
+        raise field_error(f"{p}.model", f"must be one of {list(TANK_MODEL_NAMES)}", model)
+    radius = check_positive(f"{p}.radius", d["radius"])
+    capacity = check_positive(f"{p}.capacity", d["capacity"])
+    mass = check_non_negative(f"{p}.propellant_mass", d["propellant_mass"])
+    return TankConfig(
+        name=check_name(f"{p}.name", d["name"]),
+        model=model,
+        r_TB_B=check_vec3(f"{p}.r_TB_B", d.get("r_TB_B", [0.0, 0.0, 0.0])),
+        axis=check_unit(f"{p}.axis", d.get("axis", [0.0, 0.0, 1.0])),
+        radius=radius,
+        length=_tank_length(p, model, radius, d),
+        capacity=capacity,
+        propellant_mass=mass,
+    )

@@ -7,6 +7,10 @@ effector in Basilisk's terms): its input is its throttle, its link its feeding t
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Any
+
+from slosh_gym.checks import check_keys, check_name, check_non_negative, check_positive, check_unit, check_vec3
 from slosh_gym.dynamics import vec3 as v
 from slosh_gym.dynamics.jit import inline as jit
 from slosh_gym.dynamics.layout import G0
@@ -24,12 +28,20 @@ X_SIZE = 0
 C_SIZE = 0
 W_SIZE = 0
 U_SIZE = 1  # throttle in [0, 1]
+INPUT = "throttle"  # its keyword in ``Spacecraft.set_inputs``
+INPUT_BOUNDS = (0.0, 1.0)
 
 
 @jit
 def flow(p, po, throttle):
     """Nozzle mass flow F / (Isp g0) [kg/s], >= 0."""
     return throttle * p[po + P_THR_FMAX] / (p[po + P_THR_ISP] * G0)
+
+
+@jit
+def nozzle(p, po):
+    """r_ThB_B, where its propellant leaves the spacecraft (the feed line's end)."""
+    return v.load3(p, po + P_THR_R)
 
 
 @jit
@@ -69,3 +81,35 @@ def pack(cfg, p, x, c):
     p[P_THR_FMAX] = cfg.max_thrust
     p[P_THR_ISP] = cfg.isp
     p[P_THR_AREA] = cfg.nozzle_area
+
+
+# --- config section ``thrusters`` (docs/spacecraft_schema.md) ----------------------------------------
+
+
+@dataclass(frozen=True)
+class ThrusterConfig:
+    name: str
+    tank: str  # feeding tank
+    r_ThB_B: tuple[float, float, float]  # nozzle location [m]
+    direction: tuple[float, float, float]  # unit force direction on the spacecraft
+    max_thrust: float  # [N]
+    isp: float  # [s]
+    nozzle_area: float = 0.0  # exit area for jet damping [m^2]
+
+
+CONFIG = ThrusterConfig
+
+
+def parse_config(p: str, d: Any) -> ThrusterConfig:
+    """The thrusters entry at path ``p`` (e.g. ``thrusters[0]``), checked."""
+    d = check_keys(p, d, {"name", "tank", "r_ThB_B", "direction", "max_thrust", "isp", "nozzle_area"},
+                   {"name", "tank", "r_ThB_B", "direction", "max_thrust", "isp"})
+    return ThrusterConfig(
+        name=check_name(f"{p}.name", d["name"]),
+        tank=check_name(f"{p}.tank", d["tank"]),
+        r_ThB_B=check_vec3(f"{p}.r_ThB_B", d["r_ThB_B"]),
+        direction=check_unit(f"{p}.direction", d["direction"]),
+        max_thrust=check_positive(f"{p}.max_thrust", d["max_thrust"]),
+        isp=check_positive(f"{p}.isp", d["isp"]),
+        nozzle_area=check_non_negative(f"{p}.nozzle_area", d.get("nozzle_area", 0.0)),
+    )

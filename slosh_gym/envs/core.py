@@ -38,8 +38,8 @@ from slosh_gym.spacecraft import (
     Spacecraft,
     build_arrays,
     mass_summary,
-    spring_step_error,
     state_block,
+    step_error,
 )
 
 DEG = math.pi / 180.0
@@ -298,7 +298,7 @@ class TaskModel:
     def stiff_springs(self, p: np.ndarray, x: np.ndarray) -> str | None:
         """What is wrong when a spring mass's mode (its tank drained) outgrew the integrator step,
         for one spacecraft's (p, x) or a batch's; None when none did."""
-        return spring_step_error(self.spring_names, p, self.ip, x, self.task.integrator_dt, "integrator_dt")
+        return step_error(self.spacecraft_config, p, self.ip, x, self.task.integrator_dt, "integrator_dt")
 
     def _turn_axis_B(self, rng: np.random.Generator) -> np.ndarray:
         """A random unit vector normal to the thrust axis (drawn last, after the v0 draws)."""

@@ -46,7 +46,7 @@ def slosh_gym_accelerations(config: Any, throttle: Sequence[float] | None = None
     from slosh_gym.spacecraft import Spacecraft
 
     sc = Spacecraft(config)
-    u = np.zeros(sc.n_thrusters) if throttle is None else np.asarray(throttle, float)
+    u = np.zeros(sc.counts["thrusters"]) if throttle is None else np.asarray(throttle, float)
     if len(u):
         sc.set_inputs(throttle=u)
     out = split_ours(sc, sc.derivatives())

@@ -15,15 +15,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from slosh_gym.config import (
-    PendulumConfig,
-    SpacecraftConfig,
-    TankConfig,
-    load_spacecraft_config,
-    parse,
-    to_dict,
-    validate,
-)
+from slosh_gym.config import SpacecraftConfig, load_spacecraft_config, parse, to_dict, validate
+from slosh_gym.dynamics.pendulum import PendulumConfig
+from slosh_gym.dynamics.tank import TankConfig
 from slosh_gym.envs.task import load_task_config
 from slosh_gym.yaml_loader import loads
 from tests.helpers import broken, burn_case, memo_case
@@ -187,7 +181,7 @@ def test_spacecraft_inputs_must_be_real_numbers(name: str, entry: Any) -> None:
     from slosh_gym.spacecraft import Spacecraft
 
     sc = Spacecraft("geo_sat_2000kg_wheels")
-    size = {"torque_B": 3, "throttle": sc.n_thrusters, "wheel_torque": sc.n_wheels}[name]
+    size = {"torque_B": 3, "throttle": sc.counts["thrusters"], "wheel_torque": sc.counts["reaction_wheels"]}[name]
     x0 = sc.x.copy()
     with pytest.raises(ValueError, match=rf"{name}: must be real numbers \(dtype"):
         sc.step(0.01, 1, **{name: [entry] * size})

@@ -109,7 +109,7 @@ def test_long_run_with_random_inputs_stays_finite_and_bounded() -> None:
             for t in sc.config.thrusters]
     impulse = 0.0  # upper bound of the angular impulse applied about the CoM
     for _ in range(720):  # 720 x 10 s
-        throttle = (rng.random(sc.n_thrusters) < 0.05) * rng.random(sc.n_thrusters)
+        throttle = (rng.random(sc.counts["thrusters"]) < 0.05) * rng.random(sc.counts["thrusters"])
         throttle[0] = 0.0  # main engine off
         torque = rng.normal(size=3) * 0.5
         sc.step(0.05, 200, torque_B=torque, throttle=throttle)

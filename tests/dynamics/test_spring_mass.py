@@ -158,6 +158,8 @@ def test_mass_scaled_stiffness_keeps_the_mode_as_the_tank_drains_and_conserves_e
 
 
 def spring_limit(sc: Spacecraft) -> float:
+    from slosh_gym.dynamics import layout as L
+    from slosh_gym.dynamics.registry import SPRING_MASS
     from slosh_gym.dynamics.spring_mass import step_limits
 
-    return float(step_limits(sc.p, sc.ip, sc.x)[0][0])
+    return float(step_limits(sc.p, L.table(sc.ip, SPRING_MASS), sc.x)[0][0])

@@ -109,7 +109,7 @@ def test_observation_components_and_scaling() -> None:
     env = PointingEnv(observe_slosh=True)
     obs, _ = env.reset(seed=4)
     sc, task = env.spacecraft, env.task
-    n_tank, n_pend = sc.n_tanks, sc.n_pendulums
+    n_tank, n_pend = sc.counts["tanks"], sc.counts["pendulums"]
     assert obs.shape == (3 + 3 + n_tank + 3 + 6 * n_pend,) and obs.dtype == np.float32
     np.testing.assert_allclose(obs[3:6], sc.omega_BN_B / math.radians(task.max_rate_deg_s), rtol=1e-6)
     capacity = np.array([t.capacity for t in sc.config.tanks])
