@@ -4,7 +4,8 @@ Basilisk is an optional test dependency (``pip install 'slosh-gym[validate]'``);
 imported when a scenario is actually run, so this package imports without it.
 
 * ``scenarios``: the built-in scenarios (slosh_gym config dicts + duration, dt, throttles);
-* ``basilisk``: the translator of a config into Basilisk objects;
+* ``basilisk``: the translator of a config into Basilisk objects, one builder per effector type
+  (``builders``) around the record of the translated scenario (``basilisk_model``);
 * ``run``: both simulators run and sampled alike, ``validate``, the documented differences a
   config triggers;
 * ``derivatives``: both equations of motion at one state, the differences term by term;

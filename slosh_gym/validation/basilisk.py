@@ -31,7 +31,8 @@ depletion                  ``FuelTank.setUpdateOnly`` (and, by default, each thr
                            ``updateOnly`` flag; see ``thruster_jet_terms``)
 =========================  =================================================================
 
-Both run fixed-step RK4 at the same step. slosh_gym's rule that an empty tank gives no thrust
+Each effector type's part is its builder in ``builders`` (``BUILDERS``, looked up through the
+registry). Both run fixed-step RK4 at the same step. slosh_gym's rule that an empty tank gives no thrust
 (docs/physics.md, "Errata of the memos") is emulated in Basilisk -- which keeps thrusting after
 burnout -- by a small module that commands the thrusters of an empty tank off at the next task
 tick.
@@ -39,116 +40,38 @@ tick.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
-from slosh_gym.config import SpacecraftConfig, load_spacecraft_config
+from slosh_gym.config import load_spacecraft_config
+from slosh_gym.dynamics.registry import EFFECTORS
+from slosh_gym.validation.basilisk_model import (
+    INSTALL_HINT,
+    BasiliskModel,
+    BasiliskOptions,
+    BuildInputs,
+    basilisk_available,
+    col,
+    require_basilisk,
+)
+from slosh_gym.validation.builders import BUILDERS, Builder
 from slosh_gym.validation.compare import mrp_to_dcm_np
 
-INSTALL_HINT = "pip install 'slosh-gym[validate]'"
+__all__ = ["INSTALL_HINT", "BasiliskModel", "BasiliskOptions", "basilisk_available", "build_basilisk",
+           "require_basilisk", "tank_propellant"]
 
-BASILISK_TANK_MODELS = {
-    "constant_volume": "FuelTankModelConstantVolume",
-    "constant_density": "FuelTankModelConstantDensity",
-    "emptying": "FuelTankModelEmptying",
-    "uniform_burn": "FuelTankModelUniformBurn",
-    "centrifugal_burn": "FuelTankModelCentrifugalBurn",
-}
 # a tank counts as empty for the thrust cut-off at or below this much propellant [kg]
 EMPTY_TANK_KG = 1e-6
 
 
-def basilisk_available() -> bool:
-    """True when Basilisk can be imported."""
-    try:
-        import Basilisk  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
-def require_basilisk():
-    """Import Basilisk or raise an ImportError that says how to install it."""
-    try:
-        import Basilisk
-        from Basilisk.simulation import fuelTank, spacecraft, sphericalPendulum  # noqa: F401
-    except ImportError as exc:  # pragma: no cover - depends on the environment
-        raise ImportError(
-            "Basilisk (PyPI package 'bsk' 2.12.x) is needed for the validation against the reference "
-            f"implementation; install it with: {INSTALL_HINT}"
-        ) from exc
-    return Basilisk
-
-
-def col(v: Iterable[float]) -> list[list[float]]:
-    return [[float(c)] for c in v]
-
-
-def _frame_with_z(k3: np.ndarray) -> np.ndarray:
-    """A right-handed DCM [TB] (rows: T axes in B) whose third row is the unit vector k3."""
-    k3 = np.asarray(k3, float) / np.linalg.norm(k3)
-    helper = np.eye(3)[int(np.argmin(np.abs(k3)))]
-    e1 = np.cross(helper, k3)
-    e1 /= np.linalg.norm(e1)
-    e2 = np.cross(k3, e1)
-    return np.array([e1, e2, k3])
-
-
-def tank_axis_k3(model: str, axis: Sequence[float]) -> np.ndarray:
-    """The model axis k3 in B (slosh_gym's convention: emptying k3 runs outlet -> pole, the
-    config's ``axis`` centre -> outlet)."""
-    a = np.asarray(axis, float)
-    return -a if model == "emptying" else a
-
-
-@dataclass
-class BasiliskOptions:
-    """Translation choices. ``thruster_jet_terms``: None follows ``depletion`` (Basilisk's
-    ``THRSimConfig.updateOnly = depletion == 'update_only'``); False/True force the thrusters'
-    jet-damping and Coriolis force terms off/on independently of the tanks.
-    ``stop_thrust_when_empty``: command the thrusters of an empty tank off (slosh_gym's rule).
-    ``damping_fixed_in_body``: after each pendulum-frame reset, rewrite Basilisk's D in the new
-    P0 components so that the physical damping matrix stays fixed in B as in slosh_gym (Basilisk
-    itself keeps the P0 components, i.e. turns D with the frame); a diagnostic that isolates
-    that one difference."""
-
-    thruster_jet_terms: bool | None = None
-    stop_thrust_when_empty: bool = True
-    damping_fixed_in_body: bool = False
-
-
-@dataclass
-class BasiliskModel:
-    """The Basilisk objects of one translated scenario (keep references: SWIG objects)."""
-
-    sim: Any
-    sc: Any
-    dt: float
-    cfg: SpacecraftConfig
-    pendulums: list[Any] = field(default_factory=list)
-    tanks: list[Any] = field(default_factory=list)
-    tank_models: list[Any] = field(default_factory=list)
-    spring_masses: list[Any] = field(default_factory=list)
-    wheels: Any = None  # the ReactionWheelStateEffector, if any
-    thruster_sets: dict[int, Any] = field(default_factory=dict)  # tank index -> effector
-    command_msgs: dict[int, Any] = field(default_factory=dict)
-    keep: list[Any] = field(default_factory=list)
-    task: str = "dynTask"
-
-    def state(self, name: str) -> np.ndarray:
-        return np.array(self.sc.dynManager.getStateObject(name).getState(), dtype=float).ravel()
-
-    def set_state(self, name: str, value: Sequence[float]) -> None:
-        self.sc.dynManager.getStateObject(name).setState(col(np.atleast_1d(value)))
-
-    def state_deriv(self, name: str) -> np.ndarray:
-        return np.array(self.sc.dynManager.getStateObject(name).getStateDeriv(), dtype=float).ravel()
-
-    def prop(self, name: str) -> np.ndarray:
-        return np.array(self.sc.dynManager.getPropertyReference(name), dtype=float)
+def builders() -> list[Builder]:
+    """The builders of the registry's types, by stage (then in the registry's order)."""
+    missing = [kind.__name__ for kind in EFFECTORS if kind not in BUILDERS]
+    if missing:
+        raise ValueError(f"validation.builders.BUILDERS: no Basilisk builder for {missing}")
+    return sorted((b for kind in EFFECTORS for b in BUILDERS[kind]), key=lambda b: b.stage)
 
 
 def build_basilisk(config: Any, dt: float, throttle: Sequence[float] | np.ndarray | None = None,
@@ -159,15 +82,8 @@ def build_basilisk(config: Any, dt: float, throttle: Sequence[float] | np.ndarra
     slosh_gym's x0."""
     require_basilisk()
     from Basilisk.architecture import bskLogging, messaging, sysModel
-    from Basilisk.simulation import (
-        fuelTank,
-        linearSpringMassDamper,
-        reactionWheelStateEffector,
-        spacecraft,
-        sphericalPendulum,
-        thrusterDynamicEffector,
-    )
-    from Basilisk.utilities import SimulationBaseClass, macros, simIncludeThruster
+    from Basilisk.simulation import spacecraft
+    from Basilisk.utilities import SimulationBaseClass, macros
 
     from slosh_gym.spacecraft import Spacecraft
 
@@ -204,173 +120,34 @@ def build_basilisk(config: Any, dt: float, throttle: Sequence[float] | np.ndarra
     sc.hub.r_CN_NInit = col(np.asarray(s0.r_BN_N) + dcm_nb @ mp["r_CB_B"])
     sc.hub.v_CN_NInit = col(em["lin_mom_N"] / mp["mass"])
 
-    # tanks first (Basilisk requires a tank to be added before its slosh particles)
-    for i, tc in enumerate(cfg.tanks):
-        tm = getattr(fuelTank, BASILISK_TANK_MODELS[tc.model])()
-        tm.propMassInit = tc.capacity  # the "full" reference of the density / fill fraction
-        tm.maxFuelMass = tc.capacity
-        tm.r_TcT_TInit = col([0.0, 0.0, 0.0])
-        tm.radiusTankInit = tc.radius
-        if tc.model in ("uniform_burn", "centrifugal_burn"):
-            tm.lengthTank = tc.length  # full length (the memo's h is half of it)
-        tank = fuelTank.FuelTank()
-        tank.ModelTag = f"tank_{tc.name}"
-        tank.setTankModel(tm)
-        tank.setR_TB_B(list(tc.r_TB_B))
-        tank.setDcm_TB(_frame_with_z(tank_axis_k3(tc.model, tc.axis)).tolist())
-        tank.setUpdateOnly(cfg.depletion == "update_only")
-        tank.setNameOfMassState(f"fuelTankMass_{i}")
-        model.tanks.append(tank)
-        model.tank_models.append(tm)
+    steps = builders()
+    inputs = BuildInputs(throttle=throttle, wheel_torque=wheel_torque, duration=duration, options=options)
+    for step in steps:
+        step.build(model, inputs)
 
-    # thrusters: one effector (thruster set) per feeding tank
-    jet = (cfg.depletion == "fully_coupled") if options.thruster_jet_terms is None else options.thruster_jet_terms
-    by_tank: dict[int, list[int]] = {}
-    tank_index = {t.name: i for i, t in enumerate(cfg.tanks)}
-    for k, th in enumerate(cfg.thrusters):
-        by_tank.setdefault(tank_index[th.tank], []).append(k)
-    for i, ks in by_tank.items():
-        factory = simIncludeThruster.thrusterFactory()  # one factory per set: it adds all it made
-        eff = thrusterDynamicEffector.ThrusterDynamicEffector()
-        eff.ModelTag = f"thrusters_{cfg.tanks[i].name}"
-        on_times = []
-        for k in ks:
-            th = cfg.thrusters[k]
-            u = float(throttle[k])
-            thr = factory.create(
-                "Blank_Thruster", list(th.r_ThB_B), list(th.direction),
-                MaxThrust=(u if u > 0.0 else 1.0) * th.max_thrust, steadyIsp=th.isp,
-                areaNozzle=th.nozzle_area, MinOnTime=0.0,
-            )
-            thr.updateOnly = not jet
-            on_times.append(duration + 1000.0 if u > 0.0 else 0.0)
-        factory.addToSpacecraft(eff.ModelTag, eff, sc)
-        model.tanks[i].addThrusterSet(eff)
-        cmd = messaging.THRArrayOnTimeCmdMsgPayload()
-        cmd.OnTimeRequest = on_times
-        msg = messaging.THRArrayOnTimeCmdMsg().write(cmd)
-        eff.cmdsInMsg.subscribeTo(msg)
-        model.thruster_sets[i] = eff
-        model.command_msgs[i] = msg
-        model.keep.append(cmd)
-
-    for tank in model.tanks:
-        sc.addStateEffector(tank)
-    for section in ("pendulums", "spring_masses"):
-        locked = [j for j, mass in enumerate(getattr(cfg, section)) if mass.locked]
-        if locked:
-            raise ValueError(f"{section}[{locked[0]}].locked: Basilisk has no locked slosh mass; compare the "
-                             "sloshing spacecraft")
-    for j, pc in enumerate(cfg.pendulums):
-        po = sphericalPendulum.SphericalPendulum()
-        po.ModelTag = f"pendulum_{pc.name}"
-        po.pendulumRadius = pc.length
-        po.d = col(pc.d)
-        po.D = [list(r) for r in pc.damping]  # P0 components, as in the config
-        po.massInit = pc.mass
-        po.phiDotInit = pc.phi_dot
-        po.thetaDotInit = pc.theta_dot
-        po.pHat_01 = col(pc.pHat_0[0])
-        po.pHat_02 = col(pc.pHat_0[1])
-        po.pHat_03 = col(pc.pHat_0[2])
-        po.nameOfPhiState = f"slosh_phi_{j}"
-        po.nameOfThetaState = f"slosh_theta_{j}"
-        po.nameOfPhiDotState = f"slosh_phiDot_{j}"
-        po.nameOfThetaDotState = f"slosh_thetaDot_{j}"
-        po.nameOfMassState = f"slosh_mass_{j}"
-        model.pendulums.append(_add_slosh_particle(model, po, pc.tank, tank_index))
-    for j, smc in enumerate(cfg.spring_masses):
-        if smc.stiffness_scaling != "fixed":
-            raise ValueError(f"spring_masses[{j}].stiffness_scaling: Basilisk's linearSpringMassDamper keeps k and c "
-                             f"fixed; only 'fixed' can be cross-checked (got {smc.stiffness_scaling!r})")
-        smd = linearSpringMassDamper.LinearSpringMassDamper()
-        smd.ModelTag = f"spring_mass_{smc.name}"
-        smd.k = smc.stiffness
-        smd.c = smc.damping
-        smd.r_PB_B = col(smc.r_PB_B)
-        smd.pHat_B = col(smc.direction)
-        smd.rhoInit = smc.rho
-        smd.rhoDotInit = smc.rho_dot
-        smd.massInit = smc.mass
-        smd.nameOfRhoState = f"spring_rho_{j}"
-        smd.nameOfRhoDotState = f"spring_rhoDot_{j}"
-        smd.nameOfMassState = f"spring_mass_{j}"
-        model.spring_masses.append(_add_slosh_particle(model, smd, smc.tank, tank_index))
-    if cfg.reaction_wheels:
-        model.wheels = _add_wheels(reactionWheelStateEffector, messaging, model, wheel_torque)
-
-    # model order inside the task = call order: the cut-off module, the thrusters (read their
-    # commands), the tanks, the spacecraft (integrates), then any loggers
+    # model order inside the task = call order: the cut-off module, the effectors' models by rank
+    # (the thrusters read their commands, the wheels theirs, the tanks), the spacecraft
+    # (integrates), then any loggers
     stop = options.stop_thrust_when_empty and bool(model.thruster_sets)
     if stop or options.damping_fixed_in_body:
         pre = _make_pre_tick_module(sysModel, messaging, model, stop, options.damping_fixed_in_body)
         sim.AddModelToTask("dynTask", pre)
         model.keep.append(pre)
-    for eff in model.thruster_sets.values():
-        sim.AddModelToTask("dynTask", eff)
-    if model.wheels is not None:  # before the spacecraft: a command at T acts from T
-        sim.AddModelToTask("dynTask", model.wheels)
-    for tank in model.tanks:
-        sim.AddModelToTask("dynTask", tank)
+    for _, task_model in sorted(model.task_models, key=lambda item: item[0]):
+        sim.AddModelToTask("dynTask", task_model)
     sim.AddModelToTask("dynTask", sc)
     sim.InitializeSimulation()
 
     # every state exactly as slosh_gym's x0 (Basilisk's own initialisation put the hub at the
     # r_CN/v_CN conversion, the tanks full and the pendulum angles at zero)
-    for i, tc in enumerate(cfg.tanks):
-        model.set_state(model.tanks[i].getNameOfMassState(), [tc.propellant_mass])
-    for j, pc in enumerate(cfg.pendulums):
-        model.set_state(model.pendulums[j].nameOfPhiState, [pc.phi])
-        model.set_state(model.pendulums[j].nameOfThetaState, [pc.theta])
+    for step in steps:
+        if step.initialize is not None:
+            step.initialize(model)
     model.set_state("hubPosition", s0.r_BN_N)
     model.set_state("hubVelocity", s0.v_BN_N)
     model.set_state("hubSigma", s0.sigma_BN)
     model.set_state("hubOmega", s0.omega_BN_B)
     return model
-
-
-def _add_slosh_particle(model: BasiliskModel, particle: Any, tank: str | None, tank_index: dict[str, int]) -> Any:
-    """A slosh mass (pendulum or spring mass) on the spacecraft, part of its tank's propellant
-    if it has one (the tank was added before it, as Basilisk requires)."""
-    if tank is not None:
-        model.tanks[tank_index[tank]].pushFuelSloshParticle(particle)
-    model.sc.addStateEffector(particle)
-    return particle
-
-
-def _add_wheels(reactionWheelStateEffector: Any, messaging: Any, model: BasiliskModel,
-                wheel_torque: Sequence[float] | None) -> Any:
-    """The wheels as one balanced-wheel effector on the spacecraft, commanded constant torques."""
-    wheels = model.cfg.reaction_wheels
-    torque = np.zeros(len(wheels)) if wheel_torque is None else np.asarray(wheel_torque, float)
-    if torque.shape != (len(wheels),) or not np.all(np.isfinite(torque)):
-        raise ValueError(f"wheel_torque: need {len(wheels)} finite values (got {torque.tolist()})")
-    eff = reactionWheelStateEffector.ReactionWheelStateEffector()
-    eff.ModelTag = "reaction_wheels"
-    for rwc in wheels:
-        rw = reactionWheelStateEffector.RWConfigPayload()
-        rw.gsHat_B = col(rwc.spin_axis)
-        frame = _frame_with_z(np.asarray(rwc.spin_axis))  # w2, w3: only used by jitter models
-        rw.w2Hat0_B = col(frame[0])
-        rw.w3Hat0_B = col(frame[1])
-        rw.rWB_B = col([0.0, 0.0, 0.0])  # balanced wheels: position and mass have no effect
-        rw.Js = rwc.spin_inertia
-        rw.u_max = rwc.max_torque
-        rw.Omega_max = rwc.max_speed
-        rw.Omega = rwc.speed
-        rw.cViscous = rwc.viscous_friction
-        rw.fCoulomb = rwc.coulomb_friction
-        rw.betaStatic = -1.0  # no Stribeck friction
-        rw.RWModel = messaging.BalancedWheels
-        eff.addReactionWheel(rw)
-        model.keep.append(rw)
-    cmd = messaging.ArrayMotorTorqueMsgPayload()
-    cmd.motorTorque = [float(t) for t in torque]
-    msg = messaging.ArrayMotorTorqueMsg().write(cmd)
-    eff.rwMotorCmdInMsg.subscribeTo(msg)
-    model.keep.extend([cmd, msg])
-    model.sc.addStateEffector(eff)
-    return eff
 
 
 def _make_pre_tick_module(sysModel: Any, messaging: Any, model: BasiliskModel, stop_thrust: bool,

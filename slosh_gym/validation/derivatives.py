@@ -16,14 +16,8 @@ from slosh_gym.dynamics.layout import G0
 from slosh_gym.dynamics.pendulum import P_PEND_DAMP, X_PEND_MASS, X_PEND_PHIDOT, X_PEND_THETADOT
 from slosh_gym.dynamics.registry import PENDULUM
 from slosh_gym.dynamics.spring_mass import X_SPRING_MASS, X_SPRING_RHODOT
-from slosh_gym.validation.basilisk import (
-    BasiliskModel,
-    BasiliskOptions,
-    build_basilisk,
-    col,
-    require_basilisk,
-    tank_axis_k3,
-)
+from slosh_gym.validation.basilisk import build_basilisk
+from slosh_gym.validation.basilisk_model import BasiliskModel, BasiliskOptions, col, require_basilisk, tank_axis_k3
 from slosh_gym.validation.compare import mrp_to_dcm_np
 
 
