@@ -47,24 +47,6 @@ class InitialState:
     omega_BN_B: tuple[float, float, float] = (0.0, 0.0, 0.0)  # [rad/s]
 
 
-class _SpacecraftFields:
-    """The spacecraft-level fields of ``SpacecraftConfig``, and the effector sections (one tuple
-    of its dataclass per type of ``registry.EFFECTORS``, named by its ``CONFIG_FIELD``) as seen by
-    a type checker; the class itself is built from the registry below."""
-
-    name: str
-    hub: HubConfig
-    initial_state: InitialState
-    depletion: str  # "fully_coupled" or "update_only"
-    description: str
-
-    def __getattr__(self, section: str) -> tuple[Any, ...]: ...
-
-    def __init__(self, **fields: Any) -> None: ...
-
-    def with_(self, **changes: Any) -> SpacecraftConfig: ...
-
-
 def _with(self: Any, **changes: Any) -> Any:
     """A copy with some top-level fields replaced (re-validated)."""
     return validate(replace(self, **changes))
@@ -72,6 +54,23 @@ def _with(self: Any, **changes: Any) -> Any:
 
 SECTIONS = tuple(kind.CONFIG_FIELD for kind in EFFECTORS)
 if TYPE_CHECKING:
+    class _SpacecraftFields:
+        """The spacecraft-level fields of ``SpacecraftConfig``, and the effector sections (one tuple
+        of its dataclass per type of ``registry.EFFECTORS``, named by its ``CONFIG_FIELD``) as seen by
+        a type checker; the class itself is built from the registry below."""
+
+        name: str
+        hub: HubConfig
+        initial_state: InitialState
+        depletion: str  # "fully_coupled" or "update_only"
+        description: str
+
+        def __getattr__(self, section: str) -> tuple[Any, ...]: ...
+
+        def __init__(self, **fields: Any) -> None: ...
+
+        def with_(self, **changes: Any) -> SpacecraftConfig: ...
+
     SpacecraftConfig = _SpacecraftFields
 else:
     SpacecraftConfig = make_dataclass(
@@ -186,7 +185,7 @@ def to_dict(cfg: SpacecraftConfig) -> dict[str, Any]:
 
 def validate(cfg: SpacecraftConfig) -> SpacecraftConfig:
     """Re-check a (possibly modified) config: ``parse`` of its complete dict form."""
-    if not isinstance(cfg, SpacecraftConfig):  # type: ignore[misc]  # the class built from the registry
+    if not isinstance(cfg, SpacecraftConfig):
         raise field_error("spacecraft", "must be a SpacecraftConfig", type(cfg).__name__)
     return parse(to_dict(cfg))
 
