@@ -25,7 +25,7 @@ from slosh_gym.checks import (
     check_vec3,
     field_error,
 )
-from slosh_gym.dynamics.registry import EFFECTORS
+from slosh_gym.dynamics.registry import EFFECTORS, source_type
 from slosh_gym.resources import locate_config, shipped_configs
 from slosh_gym.yaml_loader import load_file
 
@@ -103,7 +103,7 @@ def _parse_initial(d: Any) -> InitialState:
     return InitialState(**out)
 
 
-SOURCE = next(kind for kind in EFFECTORS if getattr(kind, "PROPELLANT_SOURCE", False))  # the tanks' type
+SOURCE = EFFECTORS[source_type()]  # the tanks' type
 
 
 def _section(kind: ModuleType, data: Mapping[str, Any]) -> tuple[Any, ...]:

@@ -19,9 +19,9 @@ from slosh_gym.config import SpacecraftConfig, load_spacecraft_config
 from slosh_gym.dynamics import layout as L
 from slosh_gym.dynamics.equations import energy_momentum, equations_of_motion, mass_properties
 from slosh_gym.dynamics.integrator import NON_FINITE, rk4_run, scratch_size
-from slosh_gym.dynamics.registry import EFFECTORS
+from slosh_gym.dynamics.registry import EFFECTORS, source_type
 
-SOURCE = next(t for t, kind in enumerate(EFFECTORS) if getattr(kind, "PROPELLANT_SOURCE", False))  # the tanks' type
+SOURCE = source_type()  # the tanks' type
 
 
 class DynamicsDivergedError(FloatingPointError):

@@ -37,6 +37,9 @@ generated file is current. The type indices below are for Python callers (envs, 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from types import ModuleType
+
 from slosh_gym.dynamics import pendulum, reaction_wheel, spring_mass, tank, thruster
 
 EFFECTORS = (
@@ -52,3 +55,11 @@ TANK = EFFECTORS.index(tank)
 THRUSTER = EFFECTORS.index(thruster)
 SPRING_MASS = EFFECTORS.index(spring_mass)
 REACTION_WHEEL = EFFECTORS.index(reaction_wheel)
+
+
+def source_type(types: Sequence[ModuleType] = EFFECTORS) -> int:
+    """Index of the one type that holds the propellant (``PROPELLANT_SOURCE``: the tanks)."""
+    found = [t for t, kind in enumerate(types) if getattr(kind, "PROPELLANT_SOURCE", False)]
+    if len(found) != 1:
+        raise ValueError(f"registry: exactly one effector type must be the PROPELLANT_SOURCE (found {len(found)})")
+    return found[0]

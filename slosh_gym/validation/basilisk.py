@@ -45,7 +45,7 @@ from typing import Any
 
 import numpy as np
 
-from slosh_gym.config import load_spacecraft_config
+from slosh_gym.config import SpacecraftConfig, load_spacecraft_config
 from slosh_gym.dynamics.registry import EFFECTORS
 from slosh_gym.validation.basilisk_model import (
     INSTALL_HINT,
@@ -66,12 +66,13 @@ __all__ = ["INSTALL_HINT", "BasiliskModel", "BasiliskOptions", "basilisk_availab
 EMPTY_TANK_KG = 1e-6
 
 
-def builders() -> list[Builder]:
-    """The builders of the registry's types, by stage (then in the registry's order)."""
-    missing = [kind.__name__ for kind in EFFECTORS if kind not in BUILDERS]
+def builders(cfg: SpacecraftConfig) -> list[Builder]:
+    """The builders of the registry's types, by stage (then in the registry's order); a config
+    with entries of a type that has none cannot be cross-checked."""
+    missing = [kind.CONFIG_FIELD for kind in EFFECTORS if kind not in BUILDERS and getattr(cfg, kind.CONFIG_FIELD)]
     if missing:
-        raise ValueError(f"validation.builders.BUILDERS: no Basilisk builder for {missing}")
-    return sorted((b for kind in EFFECTORS for b in BUILDERS[kind]), key=lambda b: b.stage)
+        raise ValueError(f"{missing[0]}: no Basilisk builder for this effector type (validation.builders.BUILDERS)")
+    return sorted((b for kind in EFFECTORS for b in BUILDERS.get(kind, ())), key=lambda b: b.stage)
 
 
 def build_basilisk(config: Any, dt: float, throttle: Sequence[float] | np.ndarray | None = None,
@@ -120,7 +121,7 @@ def build_basilisk(config: Any, dt: float, throttle: Sequence[float] | np.ndarra
     sc.hub.r_CN_NInit = col(np.asarray(s0.r_BN_N) + dcm_nb @ mp["r_CB_B"])
     sc.hub.v_CN_NInit = col(em["lin_mom_N"] / mp["mass"])
 
-    steps = builders()
+    steps = builders(cfg)
     inputs = BuildInputs(throttle=throttle, wheel_torque=wheel_torque, duration=duration, options=options)
     for step in steps:
         step.build(model, inputs)

@@ -80,3 +80,20 @@ def test_a_rigid_point_mass_flies_as_the_hub_it_is_folded_into(probe: dict[str, 
     scale = np.maximum(np.abs(folded), 1.0)
     assert np.max(np.abs(x - folded) / scale) <= 1e-13
     assert np.max(np.abs(x - without) / scale) >= 0.01
+
+
+def test_every_effector_type_has_a_basilisk_builder() -> None:
+    from slosh_gym.validation.builders import BUILDERS
+
+    assert set(BUILDERS) == set(EFFECTORS)
+
+
+def test_the_inputs_are_the_actuated_types_keywords() -> None:
+    from slosh_gym.dynamics.registry import REACTION_WHEEL, THRUSTER
+    from slosh_gym.spacecraft import INPUTS, Spacecraft
+
+    assert INPUTS == {"throttle": THRUSTER, "wheel_torque": REACTION_WHEEL}
+    sc = Spacecraft("geo_sat_2000kg")
+    with pytest.raises(TypeError, match=r"set_inputs: unknown input 'throtle' \(inputs: torque_B, throttle, "
+                                        r"wheel_torque\)"):
+        sc.set_inputs(throtle=[1.0])
