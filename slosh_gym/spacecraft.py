@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -237,13 +237,8 @@ class Spacecraft:
     def v_BN_N(self) -> np.ndarray:
         return self.x[L.X_V_BN_N:L.X_V_BN_N + 3].copy()
 
-    def __getattr__(self, name: str) -> Callable[[], Any]:
-        """The effector modules' inspection views (``VIEWS``) as methods, e.g. ``pendulum_states()``,
-        ``slosh_positions()``, ``wheel_speeds()``, ``tank_masses()``."""
-        if name not in VIEWS:
-            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
-        t, view = VIEWS[name]
-        return lambda: view(self.p, self.x, L.table(self.ip, t))
+    if TYPE_CHECKING:  # the views below, as a type checker sees them (at run time: real methods)
+        def __getattr__(self, name: str) -> Callable[[], Any]: ...
 
     def propellant_masses(self) -> np.ndarray:
         """Total propellant per tank: own mass plus its tank-fed (slosh) masses [kg]."""
@@ -253,6 +248,21 @@ class Spacecraft:
             if tank_index >= 0:
                 total[tank_index] += self.x[x_mass]
         return total
+
+
+def _view_method(name: str, t: int, view: Callable[[np.ndarray, np.ndarray, np.ndarray], Any]) -> Callable[..., Any]:
+    def method(self: Spacecraft) -> Any:
+        return view(self.p, self.x, L.table(self.ip, t))
+
+    method.__name__ = method.__qualname__ = name
+    method.__doc__ = view.__doc__
+    return method
+
+
+# the effector modules' inspection views (``VIEWS``) as methods, e.g. ``pendulum_states()``,
+# ``slosh_positions()``, ``wheel_speeds()``, ``tank_masses()``
+for _name, (_t, _view) in VIEWS.items():
+    setattr(Spacecraft, _name, _view_method(_name, _t, _view))
 
 
 def _finite_vector(name: str, value: Any, size: int) -> np.ndarray:
