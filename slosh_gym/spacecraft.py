@@ -89,7 +89,7 @@ def tank_fed_masses(cfg: SpacecraftConfig) -> list[Any]:
 
 def state_block(ip: np.ndarray, t: int, size: int) -> np.ndarray:
     """(n, size) indices into x of the integrated states of every instance of effector type t."""
-    return (L.table(ip, t)[:, L.ROW_X, None] + np.arange(size)).astype(np.int64)
+    return L.block(L.table(ip, t), L.ROW_X, size)
 
 
 def state_view(ip: np.ndarray, t: int) -> np.ndarray:
