@@ -24,9 +24,12 @@ hooks); ``config``, ``spacecraft`` and ``validation.basilisk`` read the tuple, s
 lists the types. What adding a type touches:
 
 * a passive effector (no input): its module in ``slosh_gym/dynamics/`` (blocks, config section,
-  hooks), one line in ``EFFECTORS`` below, the regenerated ``assembly.py`` (generated, not
-  edited), and, to cross-check it against Basilisk, its builder in
-  ``slosh_gym/validation/builders.py`` (one function and one ``BUILDERS`` line);
+  hooks; the toy of the contract test is 77 lines), its name on the import line and one line in
+  ``EFFECTORS`` below, the regenerated ``assembly.py`` (generated, not edited: ~5 lines per
+  hook), and, to cross-check it against Basilisk, its builder in
+  ``slosh_gym/validation/builders.py`` (one function and one ``BUILDERS`` line; ``validate``
+  refuses a config with entries of a type that has none) and its section of
+  ``docs/spacecraft_schema.md``;
 * an actuated effector: the same, with ``U_SIZE``, ``INPUT`` and ``limit_input`` or
   ``contributions`` in its module, and its entry in the env's action table
   (``slosh_gym/envs/action.py``) for an agent to drive it.
