@@ -15,7 +15,7 @@ pytest.importorskip("importlinter", reason="the 'dev' extra (import-linter) is n
 
 ROOT = Path(__file__).resolve().parents[1]
 CONTRACTS = {
-    "layers": "Layers: agents -> envs -> validation -> spacecraft, configs, allocator -> dynamics, field checks",
+    "layers": "Layers: agents -> envs -> validation -> spacecraft, configs, allocator -> dynamics -> field checks",
     "physics": "The physics, configs and allocator import no RL or Gymnasium package",
     "no_agents": "slosh_gym imports nothing of agents",
     "agents_layers": "Layers in agents: cli -> demo | zoo -> training -> evaluation -> policies -> runs -> baselines",
