@@ -146,7 +146,8 @@ def _env_args(p: argparse.ArgumentParser) -> None:
                                                     "training kwargs when it runs on its training env, else none)")
     p.add_argument("--seed", type=int, default=10_000, help="first seed (episode k uses seed + k; default 10000)")
     p.add_argument("--tol-deg", type=float, default=1.0, help="success: final attitude error <= this [deg] (1.0)")
-    p.add_argument("--tol-rate", type=float, default=0.05, help="success: final rate <= this [deg/s] (0.05)")
+    p.add_argument("--tol-rate", type=float, default=0.05,
+                   help="success: final rate <= this [deg/s] (0.05; not on SpinNutation, whose rate is the nutation's)")
 
 
 def evaluate_parser() -> argparse.ArgumentParser:

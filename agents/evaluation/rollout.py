@@ -18,8 +18,12 @@ import numpy as np
 from agents.evaluation.manoeuvres import PROGRAMME_METRICS, is_programme, manoeuvre_metrics, programme_metrics
 from agents.runs.envs import make_batch
 from slosh_gym.checks import check_int
+from slosh_gym.envs import records
 
-# success: the episode ends with the attitude error and the rate below these
+# success: the episode ends with the attitude error and the rate below these, not terminated. A nutation
+# task's error is the nutation angle and its rate the transverse rate that the nutation itself sets
+# (|omega_t| = tan(theta) I_3 / I_t omega_3: 0.58 deg/s at 0.5 deg and 60 rpm), so there the error bound alone
+# decides
 DEFAULT_SUCCESS = {"error_deg": 1.0, "rate_deg_s": 0.05}
 # terminations that are the normal end of an episode (Burn-v0 ends with its burn), not failures
 NORMAL_ENDS = ("burn_complete",)
@@ -86,6 +90,7 @@ def _run_batch(policy: Any, env_id: str, seeds: list[int], env_kwargs: dict[str,
     diagnostics = env.model.reset_keys
     steering = "manoeuvre" in diagnostics
     programme = is_programme(task)
+    rate_bound = np.inf if env.model.spec.target == records.SPIN_AXIS else success["rate_deg_s"]
     tol = settle_tol_deg if settle_tol_deg is not None else success["error_deg"]
     obs, info = env.reset(seed=seeds)
     policy.reset(env)
@@ -158,7 +163,7 @@ def _run_batch(policy: Any, env_id: str, seeds: list[int], env_kwargs: dict[str,
         else:
             settle = float((outside[-1] + 1) * dt)
         failed = termination[i] is not None and termination[i] not in NORMAL_ENDS
-        ok = bool(e[-1] <= success["error_deg"] and rt[-1] <= success["rate_deg_s"] and not failed)
+        ok = bool(e[-1] <= success["error_deg"] and rt[-1] <= rate_bound and not failed)
         row = {
             "seed": int(seed),
             "return": float(ret[i]),
