@@ -85,6 +85,12 @@ class Scope:
 # the independent checks of the assembled equations: the direct mass-matrix solve and the Basilisk-free
 # reference model of the fully coupled terms
 CORE_TESTS = ("tests/dynamics/test_direct_solve.py", "tests/validation/test_validation_without_basilisk.py")
+# the covering tests that integrate (RK4 steps, frame resets, burnout) and take seconds, not minutes, without numba
+STEPPING_TESTS = ("tests/dynamics/test_integrator_rk4.py", "tests/dynamics/test_rigid_hub_offset_com.py",
+                  "tests/dynamics/test_diagnostics_coupled.py",
+                  "tests/dynamics/test_conservation.py::test_slosh_position_and_velocity_are_continuous_across_a_reset",
+                  "tests/dynamics/test_burn.py::test_fuel_used_is_exact_when_burnout_falls_inside_a_step",
+                  "tests/dynamics/test_burn.py::test_thrust_accelerates_the_centre_of_mass_by_f_over_m")
 SCOPES: dict[str, Scope] = {
     "allocation": Scope("slosh_gym/allocation.py",
                         ("tests/dynamics/test_allocation.py",
@@ -101,6 +107,11 @@ SCOPES: dict[str, Scope] = {
                      ("tests/envs/test_envs_pointing.py", "tests/envs/test_envs_observation.py",
                       "tests/envs/test_rigid_replay.py"),
                      "fresh"),
+    "integrator": Scope("slosh_gym/dynamics/integrator.py", STEPPING_TESTS, "off"),
+    "attitude": Scope("slosh_gym/dynamics/attitude.py", CORE_TESTS + STEPPING_TESTS, "off"),
+    "hub": Scope("slosh_gym/dynamics/hub.py", CORE_TESTS + STEPPING_TESTS, "off"),
+    "moving_mass": Scope("slosh_gym/dynamics/moving_mass.py", CORE_TESTS + STEPPING_TESTS, "off"),
+    "tank": Scope("slosh_gym/dynamics/tank.py", CORE_TESTS + STEPPING_TESTS, "off"),
     "tank_models": Scope("slosh_gym/dynamics/tank_models.py", ("tests/dynamics/test_tank_models.py",), "off"),
     "spring_mass": Scope("slosh_gym/dynamics/spring_mass.py", ("tests/dynamics/test_spring_mass.py",), "off"),
     "reaction_wheel": Scope("slosh_gym/dynamics/reaction_wheel.py", ("tests/dynamics/test_reaction_wheels.py",), "off"),
@@ -114,8 +125,8 @@ SCOPES: dict[str, Scope] = {
                        "test_the_nozzles_jet_damping_is_mdot_area_over_4_pi_across_and_2_pi_along_the_thrust",
                        "tests/dynamics/test_allocation.py::test_the_allocators_propellant_cost_is_what_the_dynamics_burn"),
                       "off"),
-    "pendulum": Scope("slosh_gym/dynamics/pendulum.py", CORE_TESTS, "off"),
-    "equations": Scope("slosh_gym/dynamics/equations.py", CORE_TESTS, "off"),
+    "pendulum": Scope("slosh_gym/dynamics/pendulum.py", CORE_TESTS + STEPPING_TESTS, "off"),
+    "equations": Scope("slosh_gym/dynamics/equations.py", CORE_TESTS + STEPPING_TESTS, "off"),
 }
 
 
@@ -138,14 +149,27 @@ def refresh_tree(revision: str | None = None) -> None:
     """Make ``tree_for(revision)`` a copy of the checkout's tracked and unignored files, or of ``revision``'s files.
     Only files whose content differs are written (so numba's cache, keyed on a file's time
     stamp, stays valid for the others, and a mutant left by an interrupted run is undone);
-    files that are not in the source any more are removed."""
+    files that are not in the source any more are removed. Symbolic links (``slosh_gym/configs``)
+    are made as links with the same target."""
     if revision is None:
         names = _git("ls-files", "-co", "--exclude-standard").decode().splitlines()
-        wanted = {Path(f): (ROOT / f).read_bytes for f in names if (ROOT / f).is_file()}
+        links = {Path(f): os.readlink(ROOT / f) for f in names if (ROOT / f).is_symlink()}
+        wanted = {Path(f): (ROOT / f).read_bytes for f in names if (ROOT / f).is_file() and Path(f) not in links}
     else:
-        names = _git("ls-tree", "-r", "--name-only", revision).decode().splitlines()
-        wanted = {Path(f): (lambda f=f: _git("show", f"{revision}:{f}")) for f in names}
+        entries = [line.split("\t", 1) for line in _git("ls-tree", "-r", revision).decode().splitlines()]
+        links = {Path(f): _git("show", f"{revision}:{f}").decode() for mode, f in entries if mode.startswith("120000")}
+        wanted = {Path(f): (lambda f=f: _git("show", f"{revision}:{f}")) for _, f in entries if Path(f) not in links}
     tree = tree_for(revision)
+    for rel, target in links.items():
+        link = tree / rel
+        if link.is_symlink() and os.readlink(link) == target:
+            continue
+        if link.is_dir() and not link.is_symlink():
+            shutil.rmtree(link)
+        elif link.exists() or link.is_symlink():
+            link.unlink()
+        link.parent.mkdir(parents=True, exist_ok=True)
+        link.symlink_to(target)
     if tree.exists():
         for path in tree.rglob("*"):
             rel = path.relative_to(tree)
