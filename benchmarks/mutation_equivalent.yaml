@@ -60,3 +60,18 @@ randomization:
     original: "self.i_tank_mass = L.table(ip, TANK)[:, L.ROW_X] + X_TANK_MASS"
     mutated: "self.i_tank_mass = L.table(ip, TANK)[:, L.ROW_X] - X_TANK_MASS"
     reason: X_TANK_MASS is 0 (the tank's mass is the first of its states), so + and - give the same index.
+integrator:
+  - operator: core/NumberReplacer
+    original: "k3 = s[2 * nx:3 * nx]"
+    mutated: "k3 = s[2 * nx: 4 * nx]"
+    reason: >-
+      The stage view only grows at its end, over k4's part of the scratch: the equations write
+      and the loop reads k3[:n_integrated] alone (k3's own part), and k4 is written after the
+      last read of k3, so every stage and the step are the same.
+  - operator: core/NumberReplacer
+    original: "u_eff = s[5 * nx:5 * nx + nu]"
+    mutated: "u_eff = s[5 * nx: 6 * nx + nu]"
+    reason: >-
+      The held inputs' view only grows at its end, over the equations' work array: limit_inputs
+      writes and the equations read u_eff[:u.shape[0]] alone, so nothing reads or writes the
+      overlap through u_eff.
