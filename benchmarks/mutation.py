@@ -25,6 +25,8 @@ drops every kernel's cache when any file of ``slosh_gym/envs`` or the core chang
 The mutants are made in a copy of the working tree (``benchmarks/.mutation/tree``, or
 ``tree-<revision>`` with ``--revision``), refreshed at every run, never in the checkout itself:
 an interrupted run leaves no mutant behind, and the checkout can be tested while a run goes on.
+A scope's test files that the tree lacks (an older ``--revision``, before they were written) are
+left out and named: that revision's score with the tests it had.
 
 Results are kept in ``benchmarks/.mutation/<module>.sqlite`` (cosmic-ray's session format; a
 rerun resumes, ``--retest`` runs the survivors again after tests were added, ``--fresh`` starts
@@ -49,7 +51,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import yaml
@@ -117,7 +119,9 @@ SCOPES: dict[str, Scope] = {
     "tank_models": Scope("slosh_gym/dynamics/tank_models.py", ("tests/dynamics/test_tank_models.py", *TANK_TESTS),
                          "off"),
     "spring_mass": Scope("slosh_gym/dynamics/spring_mass.py", ("tests/dynamics/test_spring_mass.py",), "off"),
-    "reaction_wheel": Scope("slosh_gym/dynamics/reaction_wheel.py", ("tests/dynamics/test_reaction_wheels.py",), "off"),
+    "reaction_wheel": Scope("slosh_gym/dynamics/reaction_wheel.py",
+                            ("tests/dynamics/test_reaction_wheel_closed_forms.py",
+                             "tests/dynamics/test_reaction_wheels.py"), "off"),
     "thruster": Scope("slosh_gym/dynamics/thruster.py",
                       ("tests/validation/test_validation_without_basilisk.py",
                        "tests/dynamics/test_burn.py::test_thrust_accelerates_the_centre_of_mass_by_f_over_m",
@@ -264,6 +268,17 @@ def _test(scope: Scope, mutations: tuple, timeout: float) -> WorkResult:
         shutil.rmtree(own, ignore_errors=True)
 
 
+def _present_tests(name: str, scope: Scope) -> Scope:
+    """The scope with only the test files the tree holds (an older ``--revision`` lacks the newer ones)."""
+    present = tuple(t for t in scope.tests if Path(t.split("::")[0]).is_file())
+    missing = sorted({t.split("::")[0] for t in scope.tests if t not in present})
+    if not present:
+        sys.exit(f"{name}: none of its test files is in this tree ({', '.join(missing)})")
+    if missing:
+        print(f"{name}: not in this tree, left out: {' '.join(missing)}", flush=True)
+    return replace(scope, tests=present)
+
+
 def run_scope(name: str, scope: Scope, max_mutants: int | None, retest: bool, fresh: bool, seed: int,
               revision: str | None) -> None:
     """Run the scope's pending mutants (a deterministic sample of ``max_mutants`` of them if given)
@@ -272,6 +287,7 @@ def run_scope(name: str, scope: Scope, max_mutants: int | None, retest: bool, fr
     refresh_tree(revision)
     tree = tree_for(revision)
     os.chdir(tree)
+    scope = _present_tests(name, scope)
     _environment(scope, numba_cache, tree)
     db = _open_session(name, scope, fresh, tree)
     done = {item.job_id: result for item, result in db.completed_work_items}

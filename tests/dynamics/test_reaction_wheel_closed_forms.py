@@ -1,0 +1,86 @@
+"""A reaction wheel on the principal axis b3 of a hub at rest: a one-axis system with closed
+forms. Its spin equation Js (w3' + Omega') = u + f and the hub's (I3 - Js) w3' = -(u + f)
+(I3 includes the wheel) keep H3 = I3 w3 + Js Omega at its start value and give
+    Omega' = (u + f) I3 / (Js (I3 - Js)),   w3' = -(u + f) / (I3 - Js):
+linear growth for a constant motor torque (which RK4 integrates exactly), linear decay for
+Coulomb friction, exponential decay for viscous friction. Then a tumbling hub with an
+off-axis wheel keeps energy and H in N. Each runs in well under a second without numba (the
+mutation runs, ``benchmarks/mutation.py``)."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import pytest
+
+from slosh_gym.spacecraft import Spacecraft
+
+I3, JS = 200.0, 0.05  # hub inertia about b3 (wheel included), wheel spin inertia [kg m^2]
+SPIN = I3 / (JS * (I3 - JS))  # Omega' per unit torque on the wheel [1 / (kg m^2)]
+
+
+def hub_with_wheel(axis=(0.0, 0.0, 1.0), omega=(0.0, 0.0, 0.0), **wheel: Any) -> Spacecraft:
+    rw = {"name": "rw", "spin_axis": list(axis), "spin_inertia": JS, "max_torque": 0.2, "max_speed": 600.0, **wheel}
+    hub = {"mass": 100.0, "I_hub_Bc": [[400.0, 0.0, 0.0], [0.0, 300.0, 0.0], [0.0, 0.0, I3]]}
+    return Spacecraft({"name": "one_wheel", "hub": hub, "initial_state": {"omega_BN_B": list(omega)},
+                       "reaction_wheels": [rw]})
+
+
+def test_a_constant_motor_torque_spins_wheel_and_hub_apart_linearly() -> None:
+    sc = hub_with_wheel()
+    sc.step(0.1, 20, wheel_torque=[0.15])
+    np.testing.assert_allclose(sc.wheel_speeds(), [0.15 * SPIN * 2.0], rtol=1e-13)
+    np.testing.assert_allclose(sc.omega_BN_B, [0.0, 0.0, -0.15 / (I3 - JS) * 2.0], rtol=1e-13, atol=1e-300)
+    assert abs(I3 * sc.omega_BN_B[2] + JS * sc.wheel_speeds()[0]) <= 1e-15  # measured 2.8e-16 of 0.3
+
+
+def test_a_command_beyond_the_limit_acts_as_the_limit_and_braking_is_allowed_at_max_speed() -> None:
+    clipped, limit = hub_with_wheel(), hub_with_wheel()
+    clipped.step(0.1, 10, wheel_torque=[-5.0])
+    limit.step(0.1, 10, wheel_torque=[-0.2])
+    np.testing.assert_array_equal(clipped.x, limit.x)
+    at_max = hub_with_wheel(speed=600.0)
+    at_max.step(0.1, 10, wheel_torque=[0.2])  # no torque that would speed it up
+    np.testing.assert_array_equal(at_max.wheel_speeds(), [600.0])
+    at_max.step(0.1, 10, wheel_torque=[-0.2])  # braking
+    np.testing.assert_allclose(at_max.wheel_speeds(), [600.0 - 0.2 * SPIN * 1.0], rtol=1e-13)
+
+
+def test_coulomb_friction_slows_the_wheel_linearly() -> None:
+    sc = hub_with_wheel(speed=100.0, coulomb_friction=0.01)
+    sc.step(0.1, 20)
+    np.testing.assert_allclose(sc.wheel_speeds(), [100.0 - 0.01 * SPIN * 2.0], rtol=1e-13)
+    assert I3 * sc.omega_BN_B[2] + JS * sc.wheel_speeds()[0] == pytest.approx(JS * 100.0, rel=1e-14)
+
+
+def test_viscous_friction_slows_the_wheel_exponentially() -> None:
+    """Omega = Omega0 exp(-c SPIN t), to 37 % of its start in 2 s; RK4 at dt = 0.05 s (c SPIN dt =
+    0.025, a local error of about (c SPIN dt)^5 / 120 per step): measured relative error 3.3e-9
+    (held to 5e-9)."""
+    c = 0.025
+    sc = hub_with_wheel(speed=-100.0, viscous_friction=c)
+    sc.step(0.05, 40)
+    exact = -100.0 * math.exp(-c * SPIN * 2.0)
+    assert abs(sc.wheel_speeds()[0] / exact - 1.0) <= 5e-9
+    assert I3 * sc.omega_BN_B[2] + JS * sc.wheel_speeds()[0] == pytest.approx(JS * -100.0, rel=1e-14)
+
+
+def test_a_spinning_wheel_on_a_tumbling_hub_keeps_energy_and_inertial_momentum() -> None:
+    """Torque-free tumble with a wheel off every principal axis: measured relative changes of
+    rotational energy and H_N over 10 s, 6.3e-15 and 4.0e-13, held to 5e-14 and 1e-12."""
+    sc = hub_with_wheel(axis=(0.0, 0.6, 0.8), omega=(0.2, -0.3, 0.4), speed=300.0)
+    start = sc.energy_momentum()
+    worst_e, worst_h = 0.0, 0.0
+    for _ in range(10):
+        sc.step(0.01, 100)
+        now = sc.energy_momentum()
+        worst_e = max(worst_e, abs(now["rot_energy"] / start["rot_energy"] - 1.0))
+        worst_h = max(worst_h, np.abs(now["rot_ang_mom_C_N"] - start["rot_ang_mom_C_N"]).max()
+                      / np.linalg.norm(start["rot_ang_mom_C_N"]))
+    assert abs(sc.wheel_speeds()[0] - 300.0) > 1e-3  # the gyroscopic coupling does act on the wheel
+    assert worst_e <= 5e-14 and worst_h <= 1e-12, (worst_e, worst_h)
+    h_hub = np.array([400.0 * 0.2, 300.0 * -0.3, I3 * 0.4])
+    assert np.linalg.norm(start["rot_ang_mom_C_N"]) == pytest.approx(
+        np.linalg.norm(h_hub + JS * 300.0 * np.array([0.0, 0.6, 0.8])), rel=1e-14)
