@@ -94,7 +94,7 @@ STEPPING_TESTS = ("tests/dynamics/test_integrator_rk4.py", "tests/dynamics/test_
                   "tests/dynamics/test_burn.py::test_fuel_used_is_exact_when_burnout_falls_inside_a_step",
                   "tests/dynamics/test_burn.py::test_thrust_accelerates_the_centre_of_mass_by_f_over_m")
 # the propellant's mass properties as the spacecraft carries them (model ids from the layout arrays)
-TANK_TESTS = ("tests/dynamics/test_spherical_tank_inertia.py",)
+TANK_TESTS = ("tests/dynamics/test_tank_propellant_inertia.py",)
 SCOPES: dict[str, Scope] = {
     "allocation": Scope("slosh_gym/allocation.py",
                         ("tests/dynamics/test_allocation.py",

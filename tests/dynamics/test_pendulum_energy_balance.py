@@ -37,10 +37,11 @@ def total_energy(sc: Spacecraft) -> float:
 
 def run(sc: Spacecraft) -> dict[str, Any]:
     """STEPS single steps of DT: energies, the damper's power -l'^T [D_B] l' (D_B = [B P0] D [P0 B],
-    fixed in B), the worst relative change of H about the CoM in N and the number of frame resets."""
+    fixed in B), the worst relative change of H about the CoM in N, the number of frame resets
+    and the smallest |cos(theta)| left after a step."""
     damping_B = FRAME.T @ DAMPING_P0 @ FRAME
     h0 = sc.energy_momentum()["rot_ang_mom_C_N"]
-    energy, power, worst_h, resets = [total_energy(sc)], [], 0.0, 0
+    energy, power, worst_h, resets, min_cos = [total_energy(sc)], [], 0.0, 0, 1.0
     frame = sc.pendulum_frames()
     for _ in range(STEPS + 1):
         _, l_prime = sc.slosh_positions()
@@ -52,15 +53,19 @@ def run(sc: Spacecraft) -> dict[str, Any]:
         worst_h = max(worst_h, np.abs(sc.energy_momentum()["rot_ang_mom_C_N"] - h0).max() / np.linalg.norm(h0))
         resets += int(np.abs(sc.pendulum_frames() - frame).max() > 0.0)
         frame = sc.pendulum_frames()
+        min_cos = min(min_cos, abs(np.cos(sc.pendulum_states()[0, 1])))
     p = np.array(power)
     work = DT / 3.0 * (p[0] + p[-1] + 4.0 * p[1:-1:2].sum() + 2.0 * p[2:-1:2].sum())  # Simpson, STEPS even
-    return {"energy": np.array(energy), "damper_work": work, "worst_h": worst_h, "resets": resets}
+    return {"energy": np.array(energy), "damper_work": work, "worst_h": worst_h, "resets": resets,
+            "min_cos": min_cos}
 
 
 def test_undamped_slosh_keeps_energy_and_momentum_through_frame_resets() -> None:
-    """Measured: energy 7.3e-13, H 1.2e-13 relative (held to 2e-12, 1e-12), 2 resets."""
+    """Measured: energy 7.3e-13, H 1.2e-13 relative (held to 2e-12, 1e-12). The frame is re-based
+    only when |cos(theta)| falls below sqrt(2)/2: twice in the run, and no step ends below it."""
     out = run(one_pendulum())
-    assert out["resets"] >= 1
+    assert out["resets"] == 2
+    assert np.sqrt(0.5) <= out["min_cos"] < 0.75
     assert np.abs(out["energy"] / out["energy"][0] - 1.0).max() <= 2e-12
     assert out["worst_h"] <= 1e-12
 
