@@ -6,6 +6,7 @@ the centre of mass moves in a straight line at constant speed."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from scipy.spatial.transform import Rotation
 
 from slosh_gym.spacecraft import Spacecraft
@@ -45,3 +46,18 @@ def test_an_offset_com_turns_the_body_as_the_centred_one_and_the_com_coasts_in_a
     assert np.abs(offset.omega_BN_B - OMEGA0).max() > 0.3  # the tumble does turn omega in B
     assert worst["omega"] <= 4e-15 and worst["sigma"] <= 4e-15, worst
     assert worst["com"] <= 2e-10 and worst["com_velocity"] <= 5e-11, worst
+
+
+def test_the_offset_bodys_energy_and_momenta_are_those_of_its_com_motion_and_its_spin() -> None:
+    """T_rot = w.[I_c] w / 2, T_orb = m |v_C|^2 / 2, H_C = [NB] [I_c] w, p = m v_C (definitions,
+    with scipy's [NB]). Measured: the energies exact, H_C and p within 9e-16 and 4.3e-15 of a
+    component; held to 1e-14 of the value or of the vector's norm."""
+    sc = tumbling_hub(R_BCB)
+    sc.step(0.01, 30)
+    _, v_C = com_position_velocity_N(sc)
+    omega, nb = sc.omega_BN_B, Rotation.from_mrp(sc.sigma_BN).as_matrix()
+    e = sc.energy_momentum()
+    assert e["rot_energy"] == pytest.approx(0.5 * omega @ np.array(I_HUB_BC) @ omega, rel=1e-14)
+    assert e["orb_energy"] == pytest.approx(0.5 * 500.0 * v_C @ v_C, rel=1e-14)
+    for got, expected in ((e["rot_ang_mom_C_N"], nb @ np.array(I_HUB_BC) @ omega), (e["lin_mom_N"], 500.0 * v_C)):
+        np.testing.assert_allclose(got, expected, rtol=0.0, atol=1e-14 * np.linalg.norm(expected))
