@@ -87,14 +87,17 @@ class Scope:
 # the independent checks of the assembled equations: the direct mass-matrix solve and the Basilisk-free
 # reference model of the fully coupled terms
 CORE_TESTS = ("tests/dynamics/test_direct_solve.py", "tests/validation/test_validation_without_basilisk.py")
-# the covering tests that integrate (RK4 steps, frame resets, burnout) and take seconds, not minutes, without numba
+# the propellant's mass properties as the spacecraft carries them (model ids from the layout arrays)
+TANK_TESTS = ("tests/dynamics/test_tank_propellant_inertia.py",)
+# the covering tests that integrate (RK4 steps, frame resets, burnout, each effector against a law or a
+# closed form) and take seconds, not minutes, without numba
 STEPPING_TESTS = ("tests/dynamics/test_integrator_rk4.py", "tests/dynamics/test_rigid_hub_offset_com.py",
-                  "tests/dynamics/test_pendulum_energy_balance.py", "tests/dynamics/test_diagnostics_coupled.py",
+                  "tests/dynamics/test_pendulum_energy_balance.py", "tests/dynamics/test_spring_mass_energy_balance.py",
+                  "tests/dynamics/test_reaction_wheel_closed_forms.py", *TANK_TESTS,
+                  "tests/dynamics/test_diagnostics_coupled.py",
                   "tests/dynamics/test_conservation.py::test_slosh_position_and_velocity_are_continuous_across_a_reset",
                   "tests/dynamics/test_burn.py::test_fuel_used_is_exact_when_burnout_falls_inside_a_step",
                   "tests/dynamics/test_burn.py::test_thrust_accelerates_the_centre_of_mass_by_f_over_m")
-# the propellant's mass properties as the spacecraft carries them (model ids from the layout arrays)
-TANK_TESTS = ("tests/dynamics/test_tank_propellant_inertia.py",)
 SCOPES: dict[str, Scope] = {
     "allocation": Scope("slosh_gym/allocation.py",
                         ("tests/dynamics/test_allocation.py",
@@ -115,7 +118,7 @@ SCOPES: dict[str, Scope] = {
     "attitude": Scope("slosh_gym/dynamics/attitude.py", CORE_TESTS + STEPPING_TESTS, "off"),
     "hub": Scope("slosh_gym/dynamics/hub.py", CORE_TESTS + STEPPING_TESTS, "off"),
     "moving_mass": Scope("slosh_gym/dynamics/moving_mass.py", CORE_TESTS + STEPPING_TESTS, "off"),
-    "tank": Scope("slosh_gym/dynamics/tank.py", CORE_TESTS + STEPPING_TESTS + TANK_TESTS, "off"),
+    "tank": Scope("slosh_gym/dynamics/tank.py", CORE_TESTS + STEPPING_TESTS, "off"),
     "tank_models": Scope("slosh_gym/dynamics/tank_models.py", ("tests/dynamics/test_tank_models.py", *TANK_TESTS),
                          "off"),
     "spring_mass": Scope("slosh_gym/dynamics/spring_mass.py",

@@ -75,3 +75,28 @@ integrator:
       The held inputs' view only grows at its end, over the equations' work array: limit_inputs
       writes and the equations read u_eff[:u.shape[0]] alone, so nothing reads or writes the
       overlap through u_eff.
+tank:
+  - operator: core/ReplaceBinaryOperator_Add_Sub
+    original: "m = x[xo + X_TANK_MASS]"
+    mutated: "m = x[xo - X_TANK_MASS]"
+    reason: X_TANK_MASS is 0 (the propellant mass is the tank's only state), so + and - give the same index.
+  - operator: core/NumberReplacer
+    original: "r, _, _, i_fc, _ = fuel_state(p, po, model, m, 0.0)"
+    mutated: "r, _, _, i_fc, _ = fuel_state(p, po, model, m, -1.0)"
+    reason: >-
+      mass_props keeps only the CoM and the inertia, which every tank model computes from the
+      mass alone (tank_models.fuel_properties: the outflow enters only the rates z', z'', I');
+      the changed outflow reaches only the discarded rates.
+  - operator: core/NumberReplacer
+    original: "return v.load3(w, wo), v.load3(w, wo + 3), v.load3(w, wo + 6)"
+    mutated: "return v.load3(w, wo), v.load3(w, wo + 3), v.load3(w, wo + 5)"
+    reason: >-
+      The third value (r'') is discarded by the only caller, equations.feed_line_torque
+      ("r, rp, _ = tank.cached_motion(...)"): the feed-line torque needs the CoM and its rate.
+equations:
+  - operator: core/NumberReplacer
+    original: "w[f + 2 * nt + i] = 1.0"
+    mutated: "w[f + 2 * nt + i] = 2.0"
+    reason: >-
+      The flag of a tank that empties in the step is only tested as "> 0.0" (equations.emptied
+      and post_step), so 1 and 2 mark the same tanks.

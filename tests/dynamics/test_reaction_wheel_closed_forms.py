@@ -3,8 +3,8 @@ forms. Its spin equation Js (w3' + Omega') = u + f and the hub's (I3 - Js) w3' =
 (I3 includes the wheel) keep H3 = I3 w3 + Js Omega at its start value and give
     Omega' = (u + f) I3 / (Js (I3 - Js)),   w3' = -(u + f) / (I3 - Js):
 linear growth for a constant motor torque (which RK4 integrates exactly), linear decay for
-Coulomb friction, exponential decay for viscous friction. Then a tumbling hub with an
-off-axis wheel keeps energy and H in N. Each runs in well under a second without numba (the
+Coulomb friction, exponential decay for viscous friction. Then a tumbling hub with two
+off-axis wheels keep energy and H in N. Each runs in well under a second without numba (the
 mutation runs, ``benchmarks/mutation.py``)."""
 
 from __future__ import annotations
@@ -21,11 +21,14 @@ I3, JS = 200.0, 0.05  # hub inertia about b3 (wheel included), wheel spin inerti
 SPIN = I3 / (JS * (I3 - JS))  # Omega' per unit torque on the wheel [1 / (kg m^2)]
 
 
-def hub_with_wheel(axis=(0.0, 0.0, 1.0), omega=(0.0, 0.0, 0.0), **wheel: Any) -> Spacecraft:
-    rw = {"name": "rw", "spin_axis": list(axis), "spin_inertia": JS, "max_torque": 0.2, "max_speed": 600.0, **wheel}
-    hub = {"mass": 100.0, "I_hub_Bc": [[400.0, 0.0, 0.0], [0.0, 300.0, 0.0], [0.0, 0.0, I3]]}
-    return Spacecraft({"name": "one_wheel", "hub": hub, "initial_state": {"omega_BN_B": list(omega)},
-                       "reaction_wheels": [rw]})
+HUB = {"mass": 100.0, "I_hub_Bc": [[400.0, 0.0, 0.0], [0.0, 300.0, 0.0], [0.0, 0.0, I3]]}
+WHEEL = {"spin_inertia": JS, "max_torque": 0.2, "max_speed": 600.0}
+
+
+def hub_with_wheel(**wheel: Any) -> Spacecraft:
+    """The hub at rest with one wheel on b3."""
+    rw = {"name": "rw", "spin_axis": [0.0, 0.0, 1.0], **WHEEL, **wheel}
+    return Spacecraft({"name": "one_wheel", "hub": HUB, "reaction_wheels": [rw]})
 
 
 def test_a_constant_motor_torque_spins_wheel_and_hub_apart_linearly() -> None:
@@ -67,11 +70,20 @@ def test_viscous_friction_slows_the_wheel_exponentially() -> None:
     assert I3 * sc.omega_BN_B[2] + JS * sc.wheel_speeds()[0] == pytest.approx(JS * -100.0, rel=1e-14)
 
 
-def test_a_spinning_wheel_on_a_tumbling_hub_keeps_energy_and_inertial_momentum() -> None:
-    """Torque-free tumble with a wheel off every principal axis: measured relative changes of
-    rotational energy and H_N over 10 s, 6.3e-15 and 4.0e-13, held to 5e-14 and 1e-12."""
-    sc = hub_with_wheel(axis=(0.0, 0.6, 0.8), omega=(0.2, -0.3, 0.4), speed=300.0)
+def test_two_spinning_wheels_on_a_tumbling_hub_keep_energy_and_inertial_momentum() -> None:
+    """Torque-free tumble with two wheels off every principal axis: measured relative changes of
+    rotational energy and H_N over 10 s, 3.3e-15 and 2.5e-13, held to 2e-14 and 1e-12. At the start
+    H_N = [NB] ([I] w + sum Js Omega gsHat) and T = w.[I] w / 2 + sum Js Omega (Omega / 2 + gsHat.w)."""
+    wheels = [{"name": "rw_1", "spin_axis": [0.0, 0.6, 0.8], "speed": 300.0},
+              {"name": "rw_2", "spin_axis": [0.8, 0.0, -0.6], "speed": -200.0}]
+    sc = Spacecraft({"name": "two_wheels", "hub": HUB, "initial_state": {"omega_BN_B": [0.2, -0.3, 0.4]},
+                     "reaction_wheels": [{**WHEEL, **w} for w in wheels]})
+    omega, inertia = np.array([0.2, -0.3, 0.4]), np.array(HUB["I_hub_Bc"])
+    spins = [(np.array(w["spin_axis"]), w["speed"]) for w in wheels]
     start = sc.energy_momentum()
+    assert start["rot_ang_mom_C_N"] == pytest.approx(inertia @ omega + sum(JS * s * g for g, s in spins), rel=1e-14)
+    assert start["rot_energy"] == pytest.approx(
+        0.5 * omega @ inertia @ omega + sum(JS * s * (0.5 * s + g @ omega) for g, s in spins), rel=1e-14)
     worst_e, worst_h = 0.0, 0.0
     for _ in range(10):
         sc.step(0.01, 100)
@@ -79,8 +91,5 @@ def test_a_spinning_wheel_on_a_tumbling_hub_keeps_energy_and_inertial_momentum()
         worst_e = max(worst_e, abs(now["rot_energy"] / start["rot_energy"] - 1.0))
         worst_h = max(worst_h, np.abs(now["rot_ang_mom_C_N"] - start["rot_ang_mom_C_N"]).max()
                       / np.linalg.norm(start["rot_ang_mom_C_N"]))
-    assert abs(sc.wheel_speeds()[0] - 300.0) > 1e-3  # the gyroscopic coupling does act on the wheel
-    assert worst_e <= 5e-14 and worst_h <= 1e-12, (worst_e, worst_h)
-    h_hub = np.array([400.0 * 0.2, 300.0 * -0.3, I3 * 0.4])
-    assert np.linalg.norm(start["rot_ang_mom_C_N"]) == pytest.approx(
-        np.linalg.norm(h_hub + JS * 300.0 * np.array([0.0, 0.6, 0.8])), rel=1e-14)
+    assert np.abs(sc.wheel_speeds() - [300.0, -200.0]).min() > 1e-3  # the gyroscopic coupling acts on both
+    assert worst_e <= 2e-14 and worst_h <= 1e-12, (worst_e, worst_h)

@@ -92,3 +92,20 @@ def test_a_locked_spring_mass_is_the_rigid_body_with_a_point_mass_added() -> Non
     assert np.abs(locked.omega_BN_B - START["omega_BN_B"]).max() > 1e-3
     assert worst <= 4e-15, worst
     np.testing.assert_array_equal(locked.spring_mass_states()[0, :2], 0.0)
+
+
+def test_the_spacecrafts_mass_properties_count_the_spring_mass_as_a_point_on_its_rail() -> None:
+    """m_sc, r_CB and [I_sc,B] of hub + a point mass at r_PB + rho pHat (parallel-axis sums);
+    measured exact here, held to 1e-15 of the largest entry (a few roundings)."""
+    sc = one_spring()
+    point = REST + 0.05 * DIRECTION
+    c_hub = np.array(HUB["r_BcB_B"])
+
+    def about_B(mass: float, r: np.ndarray) -> np.ndarray:
+        return mass * (r @ r * np.eye(3) - np.outer(r, r))
+
+    mp = sc.mass_properties()
+    assert mp["mass"] == pytest.approx(HUB["mass"] + MASS, rel=1e-15)
+    np.testing.assert_allclose(mp["r_CB_B"], (HUB["mass"] * c_hub + MASS * point) / (HUB["mass"] + MASS), rtol=1e-15)
+    expected = np.array(I_HUB_BC) + about_B(HUB["mass"], c_hub) + about_B(MASS, point)
+    np.testing.assert_allclose(mp["I_sc_B"], expected, rtol=0.0, atol=1e-15 * np.abs(expected).max())
