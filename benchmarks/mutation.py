@@ -93,7 +93,8 @@ TANK_TESTS = ("tests/dynamics/test_tank_propellant_inertia.py",)
 # closed form) and take seconds, not minutes, without numba
 STEPPING_TESTS = ("tests/dynamics/test_integrator_rk4.py", "tests/dynamics/test_rigid_hub_offset_com.py",
                   "tests/dynamics/test_pendulum_energy_balance.py", "tests/dynamics/test_spring_mass_energy_balance.py",
-                  "tests/dynamics/test_reaction_wheel_closed_forms.py", *TANK_TESTS,
+                  "tests/dynamics/test_reaction_wheel_closed_forms.py",
+                  "tests/dynamics/test_burnout_rests_spring_masses.py", *TANK_TESTS,
                   "tests/dynamics/test_diagnostics_coupled.py",
                   "tests/dynamics/test_conservation.py::test_slosh_position_and_velocity_are_continuous_across_a_reset",
                   "tests/dynamics/test_burn.py::test_fuel_used_is_exact_when_burnout_falls_inside_a_step",
@@ -249,11 +250,13 @@ def load_equivalent() -> dict[str, list[dict]]:
 
 
 def is_equivalent(item: WorkItem, result: WorkResult, entries: Iterable[dict]) -> str | None:
-    """The reason the mutant is listed as equivalent, or None."""
+    """The reason the mutant is listed as equivalent, or None. An entry matches by operator and
+    changed source; one with a ``line`` only the mutant on that line (a line repeated in the module)."""
     mutation = item.mutations[0]
     old, new = _changed_lines(result.diff or "")
     for entry in entries:
-        if entry["operator"] == mutation.operator_name and entry["original"] == old and entry["mutated"] == new:
+        if (entry["operator"] == mutation.operator_name and entry["original"] == old and entry["mutated"] == new
+                and entry.get("line", mutation.start_pos[0]) == mutation.start_pos[0]):
             return entry["reason"]
     return None
 

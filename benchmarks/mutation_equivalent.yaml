@@ -1,6 +1,7 @@
 # Surviving mutants that change no behaviour, per scope of benchmarks/mutation.py.
 # A survivor matches an entry by its operator and its changed source line before and after
-# (stripped; several lines joined by " / "). Every entry says why no test can catch it.
+# (stripped; several lines joined by " / "), and by its line when the entry gives one (a source
+# line that occurs more than once in the module). Every entry says why no test can catch it.
 allocation:
   - operator: core/ReplaceBinaryOperator_Sub_Div
     original: "x = x + alpha * (z - x)"
@@ -60,6 +61,13 @@ randomization:
     original: "self.i_tank_mass = L.table(ip, TANK)[:, L.ROW_X] + X_TANK_MASS"
     mutated: "self.i_tank_mass = L.table(ip, TANK)[:, L.ROW_X] - X_TANK_MASS"
     reason: X_TANK_MASS is 0 (the tank's mass is the first of its states), so + and - give the same index.
+pendulum:
+  - operator: core/ReplaceBinaryOperator_Add_Div
+    original: "return v.load3(w, wo + W_MOTION), v.load3(w, wo + W_MOTION + 3)"
+    mutated: "return v.load3(w, wo / W_MOTION), v.load3(w, wo + W_MOTION + 3)"
+    reason: >-
+      pendulum.cached_motion has no caller (the feed-line torque reads a tank-fed mass's motion
+      through the layout's fed table, equations.feed_line_torque): dead code, reported for removal.
 integrator:
   - operator: core/NumberReplacer
     original: "k3 = s[2 * nx:3 * nx]"
@@ -93,7 +101,22 @@ tank:
     reason: >-
       The third value (r'') is discarded by the only caller, equations.feed_line_torque
       ("r, rp, _ = tank.cached_motion(...)"): the feed-line torque needs the CoM and its rate.
+  - operator: core/NumberReplacer
+    original: "return v.load3(w, wo), v.load3(w, wo + 3), v.load3(w, wo + 6)"
+    mutated: "return v.load3(w, wo), v.load3(w, wo + 3), v.load3(w, wo + 7)"
+    reason: The discarded third value again (see the entry above).
+  - operator: core/NumberReplacer
+    original: "r, _, _, i_fc, _ = fuel_state(p, po, model, m, 0.0)"
+    mutated: "r, _, _, i_fc, _ = fuel_state(p, po, model, m, 1.0)"
+    reason: An outflow that reaches only the discarded rates (see the entry with -1.0).
 equations:
+  - operator: core/ReplaceBinaryOperator_Add_Div
+    original: "r = r0 + ROW_SIZE * j"
+    mutated: "r = r0 / ROW_SIZE * j"
+    line: 314
+    reason: >-
+      mass_properties' reaction-wheel loop: a wheel's mass_props returns (0, 0, 0) whatever row
+      it is given (its mass and inertia are the hub's), so reading another row adds the same zeros.
   - operator: core/NumberReplacer
     original: "w[f + 2 * nt + i] = 1.0"
     mutated: "w[f + 2 * nt + i] = 2.0"
