@@ -18,7 +18,7 @@ from slosh_gym.validation.derivatives import derivative_check, split_ours
 def origin_shifted(config: Any, b: Sequence[float]) -> dict[str, Any]:
     """The same spacecraft and initial state described with the body origin moved to B' = B + b
     (b in B): every body-frame position loses b, r_B'N = r_BN + [NB] b, v_B'N = v_BN + [NB] (w x b).
-    omegaDot, the pendulum angle accelerations and the CoM motion must not change."""
+    omegaDot, the pendulum angle and spring-mass accelerations and the CoM motion must not change."""
     from slosh_gym.config import to_dict
 
     cfg = copy.deepcopy(to_dict(load_spacecraft_config(config)))
@@ -32,6 +32,8 @@ def origin_shifted(config: Any, b: Sequence[float]) -> dict[str, Any]:
         t["r_TB_B"] = sh(t["r_TB_B"])
     for p in cfg["pendulums"]:
         p["d"] = sh(p["d"])
+    for s in cfg["spring_masses"]:
+        s["r_PB_B"] = sh(s["r_PB_B"])
     for t in cfg["thrusters"]:
         t["r_ThB_B"] = sh(t["r_ThB_B"])
     s0 = cfg["initial_state"]
@@ -66,7 +68,7 @@ def basilisk_accelerations(config: Any, dt: float, throttle: Sequence[float] | N
 
 
 def origin_dependence(acc: Any, config: Any, b: Sequence[float]) -> dict[str, float]:
-    """max |change| of omegaDot, of the pendulum accelerations and of the inertial CoM-frame
+    """max |change| of omegaDot, of the pendulum and spring-mass accelerations and of the inertial CoM-frame
     consistency r''_B' - (r''_B + [NB](w' x b + w x (w x b))) when B moves by b; ``acc`` maps a
     config to its xdot blocks (e.g. ``slosh_gym_accelerations``)."""
     a0 = acc(config)
@@ -77,4 +79,5 @@ def origin_dependence(acc: Any, config: Any, b: Sequence[float]) -> dict[str, fl
                                                                   + np.cross(w, np.cross(w, b)))
     return {"omegaDot_BN_B": float(np.max(np.abs(a1["omegaDot_BN_B"] - a0["omegaDot_BN_B"]))),
             "pendulum_ddot": float(np.max(np.abs(a1["pendulum_ddot"] - a0["pendulum_ddot"]), initial=0.0)),
+            "spring_mass_ddot": float(np.max(np.abs(a1["spring_mass_ddot"] - a0["spring_mass_ddot"]), initial=0.0)),
             "rDDot_BN_N": float(np.max(np.abs(a1["rDDot_BN_N"] - pred)))}
