@@ -61,6 +61,18 @@ randomization:
     original: "self.i_tank_mass = L.table(ip, TANK)[:, L.ROW_X] + X_TANK_MASS"
     mutated: "self.i_tank_mass = L.table(ip, TANK)[:, L.ROW_X] - X_TANK_MASS"
     reason: X_TANK_MASS is 0 (the tank's mass is the first of its states), so + and - give the same index.
+spring_mass:
+  - operator: core/ReplaceBinaryOperator_Add_Sub
+    original: "spring = -k * x[xo + X_SPRING_RHO] - c * x[xo + X_SPRING_RHODOT]"
+    mutated: "spring = -k * x[xo - X_SPRING_RHO] - c * x[xo + X_SPRING_RHODOT]"
+    reason: X_SPRING_RHO is 0 (rho is the spring mass's first state), so + and - give the same index.
+  - operator: core/NumberReplacer
+    original: "return np.where(rate > 0.0, RK4_STABLE / rate, np.inf), rate, m"
+    mutated: "return np.where(rate > -1.0, RK4_STABLE / rate, np.inf), rate, m"
+    reason: >-
+      The rate is never negative (0 for a massless or locked spring mass, else a root or a sum
+      of non-negative terms), and for rate = 0 the division inside np.errstate(divide="ignore")
+      gives inf, the value the other branch gives: the same limits for every state.
 pendulum:
   - operator: core/ReplaceBinaryOperator_Add_Div
     original: "return v.load3(w, wo + W_MOTION), v.load3(w, wo + W_MOTION + 3)"
