@@ -73,6 +73,11 @@ spring_mass:
       The rate is never negative (0 for a massless or locked spring mass, else a root or a sum
       of non-negative terms), and for rate = 0 the division inside np.errstate(divide="ignore")
       gives inf, the value the other branch gives: the same limits for every state.
+reaction_wheel:
+  - operator: core/ReplaceBinaryOperator_Add_Sub
+    original: "xdot[xo + X_RW_OMEGA] = w[wo + W_TORQUE] / p[po + P_RW_JS] - v.dot(v.load3(p, po + P_RW_AXIS), omegaDot_BN_B)"
+    mutated: "xdot[xo - X_RW_OMEGA] = w[wo + W_TORQUE] / p[po + P_RW_JS] - v.dot(v.load3(p, po + P_RW_AXIS), omegaDot_BN_B)"
+    reason: X_RW_OMEGA is 0 (the wheel speed is the wheel's only state), so + and - give the same index.
 pendulum:
   - operator: core/ReplaceBinaryOperator_Add_Div
     original: "return v.load3(w, wo + W_MOTION), v.load3(w, wo + W_MOTION + 3)"

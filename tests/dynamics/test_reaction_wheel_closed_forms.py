@@ -39,6 +39,18 @@ def test_a_constant_motor_torque_spins_wheel_and_hub_apart_linearly() -> None:
     assert abs(I3 * sc.omega_BN_B[2] + JS * sc.wheel_speeds()[0]) <= 1e-15  # measured 2.8e-16 of 0.3
 
 
+def test_two_wheels_on_one_axis_each_follow_their_own_command() -> None:
+    """Two wheels on b3 driven by u1 and u2: w3' = -(u1 + u2) / (I3 - 2 Js) and
+    Omega_i' = u_i / Js - w3' (each wheel's spin equation, H3 = 0 kept), linear in time."""
+    commands = [0.15, -0.05]
+    sc = Spacecraft({"name": "two_wheels_on_b3", "hub": HUB, "reaction_wheels": [
+        {"name": f"rw_{i}", "spin_axis": [0.0, 0.0, 1.0], **WHEEL} for i in range(2)]})
+    sc.step(0.1, 20, wheel_torque=commands)
+    w3_dot = -sum(commands) / (I3 - 2.0 * JS)
+    np.testing.assert_allclose(sc.omega_BN_B, [0.0, 0.0, w3_dot * 2.0], rtol=1e-13, atol=1e-300)
+    np.testing.assert_allclose(sc.wheel_speeds(), [(u / JS - w3_dot) * 2.0 for u in commands], rtol=1e-13)
+
+
 def test_a_command_beyond_the_limit_acts_as_the_limit_and_braking_is_allowed_at_max_speed() -> None:
     clipped, limit = hub_with_wheel(), hub_with_wheel()
     clipped.step(0.1, 10, wheel_torque=[-5.0])
