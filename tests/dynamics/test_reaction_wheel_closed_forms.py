@@ -105,3 +105,33 @@ def test_two_spinning_wheels_on_a_tumbling_hub_keep_energy_and_inertial_momentum
                       / np.linalg.norm(start["rot_ang_mom_C_N"]))
     assert np.abs(sc.wheel_speeds() - [300.0, -200.0]).min() > 1e-3  # the gyroscopic coupling acts on both
     assert worst_e <= 2e-14 and worst_h <= 1e-12, (worst_e, worst_h)
+
+
+def test_a_wheel_with_friction_beside_a_spring_mass_keeps_momentum_and_loses_the_frictions_work() -> None:
+    """A tumbling hub with an undamped spring mass and a wheel spinning down by viscous friction:
+    H_N is kept (friction is internal) and the energy falls by the friction's work, the integral
+    of f Omega (Simpson over 2 ms samples), 330 J as the wheel slows from 200 to 164 rad/s in 1 s.
+    Measured: H 2.9e-14 relative (held to 3e-13), energy against the work 1.2e-14 relative (held
+    to 1e-13)."""
+    c = 0.01
+    sc = Spacecraft({"name": "wheel_and_spring", "hub": HUB, "initial_state": {"omega_BN_B": [0.05, -0.1, 0.2]},
+                     "reaction_wheels": [{"name": "rw", "spin_axis": [0.0, 0.6, 0.8], **WHEEL, "speed": 200.0,
+                                          "viscous_friction": c}],
+                     "spring_masses": [{"name": "slosh", "mass": 20.0, "stiffness": 400.0, "r_PB_B": [0.3, 0.2, -0.5],
+                                        "direction": [1.0, 0.0, 0.0], "rho": 0.05, "rho_dot": -0.2}]})
+
+    def energy() -> float:
+        e = sc.energy_momentum()
+        return e["orb_energy"] + e["rot_energy"]
+
+    h0 = sc.energy_momentum()["rot_ang_mom_C_N"]
+    e0, power, worst_h, dt = energy(), [-c * sc.wheel_speeds()[0] ** 2], 0.0, 2e-3
+    for _ in range(500):
+        sc.step(dt, 1)
+        power.append(-c * sc.wheel_speeds()[0] ** 2)
+        worst_h = max(worst_h, np.abs(sc.energy_momentum()["rot_ang_mom_C_N"] - h0).max() / np.linalg.norm(h0))
+    p = np.array(power)
+    work = dt / 3.0 * (p[0] + p[-1] + 4.0 * p[1:-1:2].sum() + 2.0 * p[2:-1:2].sum())
+    assert -340.0 < work < -320.0
+    assert energy() - e0 == pytest.approx(work, rel=1e-13, abs=0.0)
+    assert worst_h <= 3e-13
