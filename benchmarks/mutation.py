@@ -112,9 +112,15 @@ SCOPES: dict[str, Scope] = {
     # test_observation_history.py trains PPO (minutes per mutant): left out
     "observation": Scope("slosh_gym/envs/observation.py", ("tests/envs/test_envs_observation.py",), "cached"),
     "randomization": Scope("slosh_gym/envs/randomization.py", ("tests/envs/test_envs_config.py",), "cached"),
+    # desaturation: its tests of a few seconds (the saturation and vector-env ones take 30 and 11 s)
     "kernels": Scope("slosh_gym/envs/kernels.py",
                      ("tests/envs/test_envs_pointing.py", "tests/envs/test_envs_observation.py",
-                      "tests/envs/test_rigid_replay.py"),
+                      "tests/envs/test_rigid_replay.py",
+                      *(f"tests/envs/test_envs_desaturation.py::{name}" for name in (
+                          "test_desaturation_keeps_the_wheels_below_their_limit_and_holds_attitude",
+                          "test_desaturation_propellant_is_drained_from_the_tanks",
+                          "test_no_propellant_below_the_start_threshold",
+                          "test_desaturation_never_fires_the_burn_engine"))),
                      "fresh"),
     "integrator": Scope("slosh_gym/dynamics/integrator.py", STEPPING_TESTS, "off"),
     "attitude": Scope("slosh_gym/dynamics/attitude.py", CORE_TESTS + STEPPING_TESTS, "off"),

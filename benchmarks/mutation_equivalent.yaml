@@ -140,3 +140,11 @@ equations:
     reason: >-
       The flag of a tank that empties in the step is only tested as "> 0.0" (equations.emptied
       and post_step), so 1 and 2 mark the same tanks.
+kernels:
+  - operator: core/ReplaceComparisonOperator_Eq_LtE
+    original: "if t.gyro_noise == 0.0 and t.gyro_walk == 0.0:"
+    mutated: "if t.gyro_noise == 0.0 and t.gyro_walk <= 0.0:"
+    reason: >-
+      The task's gyro fields are checked non-negative when it is read (task._parse_gyro,
+      check_non_negative) and gyro_walk is that value times DEG sqrt(control_period) (envs/core.py),
+      so it is never below 0: == 0 and <= 0 agree.
