@@ -112,7 +112,8 @@ SCOPES: dict[str, Scope] = {
     # test_observation_history.py trains PPO (minutes per mutant): left out
     "observation": Scope("slosh_gym/envs/observation.py", ("tests/envs/test_envs_observation.py",), "cached"),
     "randomization": Scope("slosh_gym/envs/randomization.py", ("tests/envs/test_envs_config.py",), "cached"),
-    # desaturation: its tests of a few seconds (the saturation and vector-env ones take 30 and 11 s)
+    # with the tests of a few seconds of desaturation (its saturation and vector-env ones take 30 and 11 s), the
+    # manoeuvre ramps and the spin task's nutation estimate
     "kernels": Scope("slosh_gym/envs/kernels.py",
                      ("tests/envs/test_envs_pointing.py", "tests/envs/test_envs_observation.py",
                       "tests/envs/test_rigid_replay.py",
@@ -120,7 +121,10 @@ SCOPES: dict[str, Scope] = {
                           "test_desaturation_keeps_the_wheels_below_their_limit_and_holds_attitude",
                           "test_desaturation_propellant_is_drained_from_the_tanks",
                           "test_no_propellant_below_the_start_threshold",
-                          "test_desaturation_never_fires_the_burn_engine"))),
+                          "test_desaturation_never_fires_the_burn_engine")),
+                      "tests/envs/test_envs_steering.py::test_commanded_direction_steps_by_the_manoeuvre_angles_at_their_times",
+                      "tests/envs/test_envs_steering.py::test_manoeuvre_metrics_score_each_step_separately",
+                      "tests/envs/test_envs_spin.py::test_the_drawn_nutation_and_phase_are_exact_and_the_estimate_close"),
                      "fresh"),
     "integrator": Scope("slosh_gym/dynamics/integrator.py", STEPPING_TESTS, "off"),
     "attitude": Scope("slosh_gym/dynamics/attitude.py", CORE_TESTS + STEPPING_TESTS, "off"),

@@ -148,3 +148,9 @@ kernels:
       The task's gyro fields are checked non-negative when it is read (task._parse_gyro,
       check_non_negative) and gyro_walk is that value times DEG sqrt(control_period) (envs/core.py),
       so it is never below 0: == 0 and <= 0 agree.
+  - operator: core/ReplaceComparisonOperator_Eq_GtE
+    original: "if t.target == SPIN_AXIS:  # the rate terms and bound are on the transverse rate, never on the spin"
+    mutated: "if t.target >= SPIN_AXIS:  # the rate terms and bound are on the transverse rate, never on the spin"
+    reason: >-
+      The targets are ATTITUDE, THRUST_AXIS, SPIN_AXIS = 0, 1, 2 and each env's TaskSpec sets one
+      of them (envs/core.py passes it on), so target >= 2 only for SPIN_AXIS.
