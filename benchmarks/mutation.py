@@ -113,7 +113,7 @@ SCOPES: dict[str, Scope] = {
     "observation": Scope("slosh_gym/envs/observation.py", ("tests/envs/test_envs_observation.py",), "cached"),
     "randomization": Scope("slosh_gym/envs/randomization.py", ("tests/envs/test_envs_config.py",), "cached"),
     # with the tests of a few seconds of desaturation (its saturation and vector-env ones take 30 and 11 s), the
-    # manoeuvre ramps and the spin task's nutation estimate
+    # manoeuvre ramps and their observed rate, the spin task's nutation estimate and a diverging step
     "kernels": Scope("slosh_gym/envs/kernels.py",
                      ("tests/envs/test_envs_pointing.py", "tests/envs/test_envs_observation.py",
                       "tests/envs/test_rigid_replay.py",
@@ -124,7 +124,9 @@ SCOPES: dict[str, Scope] = {
                           "test_desaturation_never_fires_the_burn_engine")),
                       "tests/envs/test_envs_steering.py::test_commanded_direction_steps_by_the_manoeuvre_angles_at_their_times",
                       "tests/envs/test_envs_steering.py::test_manoeuvre_metrics_score_each_step_separately",
-                      "tests/envs/test_envs_spin.py::test_the_drawn_nutation_and_phase_are_exact_and_the_estimate_close"),
+                      "tests/envs/test_envs_spin.py::test_the_drawn_nutation_and_phase_are_exact_and_the_estimate_close",
+                      "tests/envs/test_envs_pitch_program.py::test_ramp_turns_the_command_at_its_rate_and_observes_that_rate",
+                      "tests/envs/test_envs_step.py::test_a_diverging_state_raises_dynamics_diverged"),
                      "fresh"),
     "integrator": Scope("slosh_gym/dynamics/integrator.py", STEPPING_TESTS, "off"),
     "attitude": Scope("slosh_gym/dynamics/attitude.py", CORE_TESTS + STEPPING_TESTS, "off"),
