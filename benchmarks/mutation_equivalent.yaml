@@ -154,3 +154,11 @@ kernels:
     reason: >-
       The targets are ATTITUDE, THRUST_AXIS, SPIN_AXIS = 0, 1, 2 and each env's TaskSpec sets one
       of them (envs/core.py passes it on), so target >= 2 only for SPIN_AXIS.
+  - operator: core/ReplaceComparisonOperator_NotEq_IsNot
+    original: "if rk4_run(p, ip, x, u, t.dt, t.substeps, s[:s.shape[0] - eval_work_size(ip) - rcs_work_size(ip)]) != OK:"
+    mutated: "if rk4_run(p, ip, x, u, t.dt, t.substeps, s[:s.shape[0] - eval_work_size(ip) - rcs_work_size(ip)]) is not OK:"
+    reason: >-
+      The kernel is compiled (the scope runs numba), where two integers are values, not objects:
+      "is not" compares them as "!=" does. Shown by the scope's tests: the diverging step is still
+      reported (tests/envs/test_envs_step.py::test_a_diverging_state_raises_dynamics_diverged) and
+      every other step still steps.
