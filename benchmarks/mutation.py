@@ -25,6 +25,8 @@ drops every kernel's cache when any file of ``slosh_gym/envs`` or the core chang
 The mutants are made in a copy of the working tree (``benchmarks/.mutation/tree``, or
 ``tree-<revision>`` with ``--revision``), refreshed at every run, never in the checkout itself:
 an interrupted run leaves no mutant behind, and the checkout can be tested while a run goes on.
+A scope's test files that the tree lacks (an older ``--revision``, before they were written) are
+left out and named: that revision's score with the tests it had.
 
 Results are kept in ``benchmarks/.mutation/<module>.sqlite`` (cosmic-ray's session format; a
 rerun resumes, ``--retest`` runs the survivors again after tests were added, ``--fresh`` starts
@@ -49,7 +51,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import yaml
@@ -85,6 +87,19 @@ class Scope:
 # the independent checks of the assembled equations: the direct mass-matrix solve and the Basilisk-free
 # reference model of the fully coupled terms
 CORE_TESTS = ("tests/dynamics/test_direct_solve.py", "tests/validation/test_validation_without_basilisk.py")
+# the propellant's mass properties as the spacecraft carries them (model ids from the layout arrays)
+TANK_TESTS = ("tests/dynamics/test_tank_propellant_inertia.py",)
+# the covering tests that integrate (RK4 steps, frame resets, burnout, each effector against a law or a
+# closed form) and take seconds, not minutes, without numba
+STEPPING_TESTS = ("tests/dynamics/test_integrator_rk4.py", "tests/dynamics/test_rigid_hub_offset_com.py",
+                  "tests/dynamics/test_pendulum_energy_balance.py", "tests/dynamics/test_spring_mass_energy_balance.py",
+                  "tests/dynamics/test_reaction_wheel_closed_forms.py",
+                  "tests/dynamics/test_burnout_rests_spring_masses.py",
+                  "tests/dynamics/test_spring_mass_origin_independence.py", *TANK_TESTS,
+                  "tests/dynamics/test_diagnostics_coupled.py",
+                  "tests/dynamics/test_conservation.py::test_slosh_position_and_velocity_are_continuous_across_a_reset",
+                  "tests/dynamics/test_burn.py::test_fuel_used_is_exact_when_burnout_falls_inside_a_step",
+                  "tests/dynamics/test_burn.py::test_thrust_accelerates_the_centre_of_mass_by_f_over_m")
 SCOPES: dict[str, Scope] = {
     "allocation": Scope("slosh_gym/allocation.py",
                         ("tests/dynamics/test_allocation.py",
@@ -97,13 +112,37 @@ SCOPES: dict[str, Scope] = {
     # test_observation_history.py trains PPO (minutes per mutant): left out
     "observation": Scope("slosh_gym/envs/observation.py", ("tests/envs/test_envs_observation.py",), "cached"),
     "randomization": Scope("slosh_gym/envs/randomization.py", ("tests/envs/test_envs_config.py",), "cached"),
+    # with the tests of a few seconds of desaturation (its saturation and vector-env ones take 30 and 11 s), the
+    # manoeuvre ramps and their observed rate, the spin task's nutation estimate and a diverging step
     "kernels": Scope("slosh_gym/envs/kernels.py",
                      ("tests/envs/test_envs_pointing.py", "tests/envs/test_envs_observation.py",
-                      "tests/envs/test_rigid_replay.py"),
+                      "tests/envs/test_rigid_replay.py",
+                      *(f"tests/envs/test_envs_desaturation.py::{name}" for name in (
+                          "test_desaturation_keeps_the_wheels_below_their_limit_and_holds_attitude",
+                          "test_desaturation_propellant_is_drained_from_the_tanks",
+                          "test_no_propellant_below_the_start_threshold",
+                          "test_desaturation_never_fires_the_burn_engine")),
+                      "tests/envs/test_envs_steering.py::test_commanded_direction_steps_by_the_manoeuvre_angles_at_their_times",
+                      "tests/envs/test_envs_steering.py::test_manoeuvre_metrics_score_each_step_separately",
+                      "tests/envs/test_envs_spin.py::test_the_drawn_nutation_and_phase_are_exact_and_the_estimate_close",
+                      "tests/envs/test_envs_pitch_program.py::test_ramp_turns_the_command_at_its_rate_and_observes_that_rate",
+                      "tests/envs/test_envs_step.py::test_a_diverging_state_raises_dynamics_diverged"),
                      "fresh"),
-    "tank_models": Scope("slosh_gym/dynamics/tank_models.py", ("tests/dynamics/test_tank_models.py",), "off"),
-    "spring_mass": Scope("slosh_gym/dynamics/spring_mass.py", ("tests/dynamics/test_spring_mass.py",), "off"),
-    "reaction_wheel": Scope("slosh_gym/dynamics/reaction_wheel.py", ("tests/dynamics/test_reaction_wheels.py",), "off"),
+    "integrator": Scope("slosh_gym/dynamics/integrator.py", STEPPING_TESTS, "off"),
+    "attitude": Scope("slosh_gym/dynamics/attitude.py", CORE_TESTS + STEPPING_TESTS, "off"),
+    "hub": Scope("slosh_gym/dynamics/hub.py", CORE_TESTS + STEPPING_TESTS, "off"),
+    "moving_mass": Scope("slosh_gym/dynamics/moving_mass.py", CORE_TESTS + STEPPING_TESTS, "off"),
+    "tank": Scope("slosh_gym/dynamics/tank.py", CORE_TESTS + STEPPING_TESTS, "off"),
+    "tank_models": Scope("slosh_gym/dynamics/tank_models.py", ("tests/dynamics/test_tank_models.py", *TANK_TESTS),
+                         "off"),
+    "spring_mass": Scope("slosh_gym/dynamics/spring_mass.py",
+                         ("tests/dynamics/test_spring_mass_energy_balance.py",
+                          "tests/dynamics/test_spring_mass_origin_independence.py",
+                          "tests/dynamics/test_burnout_rests_spring_masses.py", "tests/dynamics/test_spring_mass.py"),
+                         "off"),
+    "reaction_wheel": Scope("slosh_gym/dynamics/reaction_wheel.py",
+                            ("tests/dynamics/test_reaction_wheel_closed_forms.py",
+                             "tests/dynamics/test_reaction_wheels.py"), "off"),
     "thruster": Scope("slosh_gym/dynamics/thruster.py",
                       ("tests/validation/test_validation_without_basilisk.py",
                        "tests/dynamics/test_burn.py::test_thrust_accelerates_the_centre_of_mass_by_f_over_m",
@@ -114,8 +153,8 @@ SCOPES: dict[str, Scope] = {
                        "test_the_nozzles_jet_damping_is_mdot_area_over_4_pi_across_and_2_pi_along_the_thrust",
                        "tests/dynamics/test_allocation.py::test_the_allocators_propellant_cost_is_what_the_dynamics_burn"),
                       "off"),
-    "pendulum": Scope("slosh_gym/dynamics/pendulum.py", CORE_TESTS, "off"),
-    "equations": Scope("slosh_gym/dynamics/equations.py", CORE_TESTS, "off"),
+    "pendulum": Scope("slosh_gym/dynamics/pendulum.py", CORE_TESTS + STEPPING_TESTS, "off"),
+    "equations": Scope("slosh_gym/dynamics/equations.py", CORE_TESTS + STEPPING_TESTS, "off"),
 }
 
 
@@ -138,14 +177,27 @@ def refresh_tree(revision: str | None = None) -> None:
     """Make ``tree_for(revision)`` a copy of the checkout's tracked and unignored files, or of ``revision``'s files.
     Only files whose content differs are written (so numba's cache, keyed on a file's time
     stamp, stays valid for the others, and a mutant left by an interrupted run is undone);
-    files that are not in the source any more are removed."""
+    files that are not in the source any more are removed. Symbolic links (``slosh_gym/configs``)
+    are made as links with the same target."""
     if revision is None:
         names = _git("ls-files", "-co", "--exclude-standard").decode().splitlines()
-        wanted = {Path(f): (ROOT / f).read_bytes for f in names if (ROOT / f).is_file()}
+        links = {Path(f): os.readlink(ROOT / f) for f in names if (ROOT / f).is_symlink()}
+        wanted = {Path(f): (ROOT / f).read_bytes for f in names if (ROOT / f).is_file() and Path(f) not in links}
     else:
-        names = _git("ls-tree", "-r", "--name-only", revision).decode().splitlines()
-        wanted = {Path(f): (lambda f=f: _git("show", f"{revision}:{f}")) for f in names}
+        entries = [line.split("\t", 1) for line in _git("ls-tree", "-r", revision).decode().splitlines()]
+        links = {Path(f): _git("show", f"{revision}:{f}").decode() for mode, f in entries if mode.startswith("120000")}
+        wanted = {Path(f): (lambda f=f: _git("show", f"{revision}:{f}")) for _, f in entries if Path(f) not in links}
     tree = tree_for(revision)
+    for rel, target in links.items():
+        link = tree / rel
+        if link.is_symlink() and os.readlink(link) == target:
+            continue
+        if link.is_dir() and not link.is_symlink():
+            shutil.rmtree(link)
+        elif link.exists() or link.is_symlink():
+            link.unlink()
+        link.parent.mkdir(parents=True, exist_ok=True)
+        link.symlink_to(target)
     if tree.exists():
         for path in tree.rglob("*"):
             rel = path.relative_to(tree)
@@ -213,11 +265,13 @@ def load_equivalent() -> dict[str, list[dict]]:
 
 
 def is_equivalent(item: WorkItem, result: WorkResult, entries: Iterable[dict]) -> str | None:
-    """The reason the mutant is listed as equivalent, or None."""
+    """The reason the mutant is listed as equivalent, or None. An entry matches by operator and
+    changed source; one with a ``line`` only the mutant on that line (a line repeated in the module)."""
     mutation = item.mutations[0]
     old, new = _changed_lines(result.diff or "")
     for entry in entries:
-        if entry["operator"] == mutation.operator_name and entry["original"] == old and entry["mutated"] == new:
+        if (entry["operator"] == mutation.operator_name and entry["original"] == old and entry["mutated"] == new
+                and entry.get("line", mutation.start_pos[0]) == mutation.start_pos[0]):
             return entry["reason"]
     return None
 
@@ -237,6 +291,17 @@ def _test(scope: Scope, mutations: tuple, timeout: float) -> WorkResult:
         shutil.rmtree(own, ignore_errors=True)
 
 
+def _present_tests(name: str, scope: Scope) -> Scope:
+    """The scope with only the test files the tree holds (an older ``--revision`` lacks the newer ones)."""
+    present = tuple(t for t in scope.tests if Path(t.split("::")[0]).is_file())
+    missing = sorted({t.split("::")[0] for t in scope.tests if t not in present})
+    if not present:
+        sys.exit(f"{name}: none of its test files is in this tree ({', '.join(missing)})")
+    if missing:
+        print(f"{name}: not in this tree, left out: {' '.join(missing)}", flush=True)
+    return replace(scope, tests=present)
+
+
 def run_scope(name: str, scope: Scope, max_mutants: int | None, retest: bool, fresh: bool, seed: int,
               revision: str | None) -> None:
     """Run the scope's pending mutants (a deterministic sample of ``max_mutants`` of them if given)
@@ -245,6 +310,7 @@ def run_scope(name: str, scope: Scope, max_mutants: int | None, retest: bool, fr
     refresh_tree(revision)
     tree = tree_for(revision)
     os.chdir(tree)
+    scope = _present_tests(name, scope)
     _environment(scope, numba_cache, tree)
     db = _open_session(name, scope, fresh, tree)
     done = {item.job_id: result for item, result in db.completed_work_items}
