@@ -1,5 +1,6 @@
-"""The shipped PPO models, each the median of 5 training seeds: each is its shipped run config at one
-of its seeds, trained from a clean tree, loads by name and does its task on held-out episodes."""
+"""The shipped PPO models (one a residual on a classical baseline), each the median of 5 training seeds:
+each is its shipped run config at one of its seeds, trained from a clean tree, loads by name and does
+its task on held-out episodes."""
 
 import json
 
@@ -17,7 +18,7 @@ TRAINING_SEEDS = range(1, 6)
 
 
 @pytest.mark.parametrize("name", ["pointing_ppo", "burn_ppo", "pointing_v1_ppo", "thrust_steering_ppo", "burn_v1_ppo",
-                                  "thrust_steering_v1_ppo", "burn_v2_ppo"])
+                                  "thrust_steering_v1_ppo", "burn_v2_ppo", "spin_nutation_residual_ppo"])
 def test_the_model_is_its_shipped_run_config_at_one_of_its_seeds_from_a_clean_tree(name: str) -> None:
     used = yaml.safe_load((model_path(name) / "config.yaml").read_text())
     info = json.loads((model_path(name) / "run_info.json").read_text())
@@ -86,3 +87,15 @@ def test_burn_v2_held_out_burns_lose_no_more_delta_v_than_the_baseline_within_it
     lost = [sum(r["delta_v_loss"] for r in x) for x in (rows, baseline)]
     assert lost[0] <= 1.05 * lost[1]
     assert sum(r["propellant_used_kg"] for r in rows) <= sum(r["propellant_used_kg"] for r in baseline)
+
+
+def test_spin_nutation_held_out_coasts_keep_the_nutation_captured_on_at_most_a_fifth_more_propellant() -> None:
+    """The residual on the ANC (model card: propellant x1.14 [1.10, 1.19] of the ANC's on 100 held-out
+    coasts, nutation RMS x1.02, final nutation x0.79): on these 8 (measured x1.13 propellant) every
+    600 s coast ends with the nutation below 0.5 deg, no limit reached, on at most 1.2 x the ANC's
+    hydrazine."""
+    env_id, success = "SloshGym/SpinNutation-v0", {"error_deg": 0.5, "rate_deg_s": 0.05}
+    rows, _ = run_episodes(load_policy("spin_nutation_residual_ppo"), env_id, HELD_OUT, success=success)
+    baseline, _ = run_episodes(load_policy("baseline:anc"), env_id, HELD_OUT, success=success)
+    assert all(r["success"] and r["termination"] == "" for r in rows)
+    assert sum(r["propellant_used_kg"] for r in rows) <= 1.2 * sum(r["propellant_used_kg"] for r in baseline)
