@@ -132,3 +132,30 @@ def assert_drawn(png: Any, min_pixels: int = 300) -> np.ndarray:
     assert min(grey.shape) >= min_pixels, grey.shape
     assert grey.std() > 10.0, f"{png}: a blank figure (grey-level spread {grey.std():.1f})"
     return grey
+
+
+def hub_carrying(hub: dict[str, Any], inertia_hub_bc: Any, start: dict[str, Any], mass: float,
+                 point: np.ndarray) -> Spacecraft:
+    """A rigid spacecraft: ``hub`` with a point ``mass`` at ``point`` (B) folded into its mass
+    properties (combined mass, CoM, and inertia about that CoM by the parallel-axis theorem)."""
+    m_hub, c_hub = hub["mass"], np.array(hub["r_BcB_B"])
+    m = m_hub + mass
+    com = (m_hub * c_hub + mass * point) / m
+
+    def steiner(mm: float, r: np.ndarray) -> np.ndarray:
+        return mm * (r @ r * np.eye(3) - np.outer(r, r))
+
+    inertia = np.array(inertia_hub_bc) + steiner(m_hub, c_hub - com) + steiner(mass, point - com)
+    return Spacecraft({"name": "rigid", "hub": {"mass": m, "r_BcB_B": com.tolist(), "I_hub_Bc": inertia.tolist()},
+                       "initial_state": start})
+
+
+def largest_attitude_difference(a: Spacecraft, b: Spacecraft, rounds: int = 10, dt: float = 0.01,
+                                substeps: int = 10) -> float:
+    """The largest difference of omega_BN_B or sigma_BN between two spacecraft stepped side by side."""
+    worst = 0.0
+    for _ in range(rounds):
+        a.step(dt, substeps)
+        b.step(dt, substeps)
+        worst = max(worst, np.abs(a.omega_BN_B - b.omega_BN_B).max(), np.abs(a.sigma_BN - b.sigma_BN).max())
+    return worst

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from slosh_gym.spacecraft import Spacecraft
+from tests.helpers import hub_carrying, largest_attitude_difference
 
 I_HUB_BC = [[400.0, 12.0, -5.0], [12.0, 300.0, 8.0], [-5.0, 8.0, 200.0]]
 HUB = {"mass": 500.0, "r_BcB_B": [0.1, -0.05, 0.2], "I_hub_Bc": I_HUB_BC}
@@ -73,22 +74,8 @@ def test_a_locked_spring_mass_is_the_rigid_body_with_a_point_mass_added() -> Non
     """Held at its rest point: the motion of a hub carrying that point mass in its mass
     properties. Measured omega and sigma differences 2.8e-17 over 1 s (held to 4e-15)."""
     locked = one_spring(locked=True, rho=0.0, rho_dot=0.0)
-    m_hub, c_hub = HUB["mass"], np.array(HUB["r_BcB_B"])
-    m = m_hub + MASS
-    com = (m_hub * c_hub + MASS * REST) / m
-
-    def steiner(mass: float, r: np.ndarray) -> np.ndarray:
-        return mass * (r @ r * np.eye(3) - np.outer(r, r))
-
-    inertia = np.array(I_HUB_BC) + steiner(m_hub, c_hub - com) + steiner(MASS, REST - com)
-    rigid = Spacecraft({"name": "rigid", "hub": {"mass": m, "r_BcB_B": com.tolist(), "I_hub_Bc": inertia.tolist()},
-                        "initial_state": START})
-    worst = 0.0
-    for _ in range(10):
-        locked.step(0.01, 10)
-        rigid.step(0.01, 10)
-        worst = max(worst, np.abs(locked.omega_BN_B - rigid.omega_BN_B).max(),
-                    np.abs(locked.sigma_BN - rigid.sigma_BN).max())
+    rigid = hub_carrying(HUB, I_HUB_BC, START, MASS, REST)
+    worst = largest_attitude_difference(locked, rigid)
     assert np.abs(locked.omega_BN_B - START["omega_BN_B"]).max() > 1e-3
     assert worst <= 4e-15, worst
     np.testing.assert_array_equal(locked.spring_mass_states()[0, :2], 0.0)
