@@ -46,7 +46,7 @@ from agents.evaluation.comparison import Horizons, headline_metrics, metric_valu
 from agents.evaluation.rollout import NORMAL_ENDS, run_episodes
 from agents.evaluation.stats import paired_ratio
 from agents.training.sweep_table import label
-from slosh_gym.resources import read_config
+from slosh_gym.resources import read_config, shipped_configs
 
 BENCHMARK_DEFAULTS: dict[str, Any] = {
     "name": "benchmark",
@@ -318,7 +318,9 @@ def benchmark_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="slosh-gym benchmark", description=__doc__.split("\n\n")[2],
                                 formatter_class=argparse.RawDescriptionHelpFormatter,
                                 epilog="example:\n  slosh-gym benchmark test_tiny_benchmark --output runs/bench_tiny")
-    p.add_argument("benchmark", help="benchmark YAML or the name of a shipped one (configs/benchmarks/)")
+    p.add_argument("benchmark", help="benchmark YAML or the name of a shipped one ("
+                                     f"{', '.join(shipped_configs('benchmarks'))}; test_tiny_benchmark.yaml documents "
+                                     "every field)")
     p.add_argument("--output", help="output folder (default: the file's output_dir)")
     p.add_argument("--address", help="Ray cluster for the training sweeps (auto | HOST:PORT; default: this machine)")
     p.add_argument("--no-train", action="store_true", help="evaluate what the sweeps (or arms) hold; train nothing")
