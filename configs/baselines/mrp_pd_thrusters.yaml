@@ -1,4 +1,4 @@
-# MRP PD with gyroscopic compensation through RCS thruster allocation (agents/baselines.py):
+# MRP PD with gyroscopic compensation through RCS thruster allocation (agents/baselines/mrp.py):
 # run it on a task with action_mode: thrusters (or both), e.g. --env-kwargs '{"action_mode": "thrusters"}'
 name: mrp_pd_thrusters
 K: 120.0                   # N m per unit MRP
