@@ -27,6 +27,8 @@ from typing import Any
 
 import numpy as np
 
+from agents.runs.envs import task_model
+
 SQRT_HALF = math.sqrt(0.5)
 INV_SQRT_2PI = 1.0 / math.sqrt(2.0 * math.pi)
 PANELS = 24  # of the squashed Gaussian's quadrature (16 nodes each): within 1e-9 of scipy quad, std 0.01-5
@@ -79,14 +81,23 @@ def expected_squashed(mean: Any, std: Any, high: Any, offset: Any, low: Any) -> 
     return torch.clamp(torch.maximum(value, low), max=1.0)
 
 
+def _tensors(decision: Any, **arrays: Any) -> dict[str, Any]:
+    """The decision's mean, std and high (1 for a Gaussian) and ``arrays``, as float64 torch tensors
+    broadcast to the decision's shape."""
+    import torch
+
+    items = {"mean": decision.mean, "std": decision.std, "high": 1.0 if decision.high is None else decision.high,
+             **arrays}
+    return {k: torch.tensor(np.broadcast_to(v, decision.mean.shape), dtype=torch.float64) for k, v in items.items()}
+
+
 def command(decision: Any, offset: np.ndarray | float, floor: np.ndarray, expected: bool = True,
             gain: np.ndarray | None = None, bound: float = 1.0) -> np.ndarray:
     """The env action (float32, in [-1, 1]) of an ``agents.runs.algorithms.Decision`` added to ``offset``
     (a residual policy's baseline action, else 0): the sample, the expected command (``expected``)
     or the distribution's centre (clipped). ``gain`` (per row, a gated residual's
-    ``agents.policies.residual_gate.gate_gain``) scales the decision's action, clipped to its
+    ``agents.runs.residual.gate_gain``) scales the decision's action, clipped to its
     ``bound``, before it is added: ``clip(offset + gain * clip(a, -bound, bound), floor, 1)``."""
-    import torch
 
     from agents.runs.algorithms import GAUSSIAN, SQUASHED
 
@@ -98,9 +109,7 @@ def command(decision: Any, offset: np.ndarray | float, floor: np.ndarray, expect
     if not expected or decision.kind not in (GAUSSIAN, SQUASHED):
         centre = decision.high * np.tanh(decision.mean) if decision.kind == SQUASHED else decision.mean
         return np.clip(offset + centre, -1.0, 1.0).astype(np.float32)
-    t = {k: torch.tensor(np.broadcast_to(v, decision.mean.shape), dtype=torch.float64) for k, v in
-         (("mean", decision.mean), ("std", decision.std), ("offset", offset), ("low", floor),
-          ("high", 1.0 if decision.high is None else decision.high))}
+    t = _tensors(decision, offset=offset, low=floor)
     if decision.kind == GAUSSIAN:
         value = expected_clip(t["offset"] + t["mean"], t["std"], t["low"])
     else:
@@ -124,9 +133,7 @@ def gated_command(decision: Any, offset: np.ndarray, floor: np.ndarray, expected
     if not expected or decision.kind not in (GAUSSIAN, SQUASHED):
         centre = decision.high * np.tanh(decision.mean) if decision.kind == SQUASHED else decision.mean
         return np.clip(offset + gain * np.clip(centre, -bound, bound), -1.0, 1.0).astype(np.float32)
-    t = {k: torch.tensor(np.broadcast_to(v, decision.mean.shape), dtype=torch.float64) for k, v in
-         (("mean", decision.mean), ("std", decision.std), ("offset", offset), ("low", floor), ("gain", gain),
-          ("high", 1.0 if decision.high is None else decision.high))}
+    t = _tensors(decision, offset=offset, low=floor, gain=gain)
     if decision.kind == GAUSSIAN:
         low = torch.clamp(torch.maximum(t["offset"] - t["gain"] * bound, t["low"]), max=1.0)
         high = torch.clamp(torch.maximum(t["offset"] + t["gain"] * bound, t["low"]), max=1.0)
@@ -144,7 +151,7 @@ def echoes_throttles(env: Any, n_action: int) -> bool:
     """Whether ``env`` observes its previous action (``previous_action``) while some component is a
     throttle with floor 0: its expected command (>= 0) would then be echoed back where training
     only saw clipped samples (mostly < 0 for a closed throttle), outside the policy's experience."""
-    model = getattr(getattr(env, "unwrapped", env), "model", None) if env is not None else None
+    model = task_model(env)
     names = getattr(getattr(model, "observation", None), "names", ())
     return "previous_action" in names and bool((command_floor(env, n_action) == 0.0).any())
 
@@ -161,7 +168,7 @@ def command_floor(env: Any, n_action: int) -> np.ndarray:
     """Each action component's floor (see the module docstring) for ``env`` (a single env, a
     native vector env or anything with a ``model``); -1 for every component when ``env`` does
     not say (``None``, or an env without a task model)."""
-    model = getattr(getattr(env, "unwrapped", env), "model", None) if env is not None else None
+    model = task_model(env)
     floor = getattr(getattr(model, "action", None), "floor", None)
     if floor is None:
         return np.full(n_action, -1.0)

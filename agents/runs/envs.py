@@ -25,3 +25,9 @@ def make_batch(env_id: str, num_envs: int, env_kwargs: dict[str, Any] | None = N
     if not isinstance(env, SloshVectorEnv):
         raise ValueError(f"env_id: must name a slosh_gym environment (got {env_id!r})")
     return env
+
+
+def task_model(env: Any) -> Any:
+    """The task model (``slosh_gym.envs.core.TaskModel``) of a single env (wrapped or not), a native
+    vector env or anything with a ``model``; None for ``None`` or an env without one."""
+    return getattr(getattr(env, "unwrapped", env), "model", None) if env is not None else None

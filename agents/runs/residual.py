@@ -28,6 +28,8 @@ from typing import Any
 
 import numpy as np
 
+from agents.runs.envs import task_model
+
 RESIDUAL_BOUND = 2.0
 GATE_ENTRY = "attitude_error"
 
@@ -35,7 +37,7 @@ GATE_ENTRY = "attitude_error"
 def observation_layout(env: Any) -> Any:
     """The observation table (``slosh_gym.envs.observation.ObservationLayout``) of a single env, a
     native vector env or anything with a task ``model``; ``ValueError`` if it has none."""
-    model = getattr(getattr(env, "unwrapped", env), "model", None)
+    model = task_model(env)
     layout = getattr(model, "observation", None)
     if layout is None:
         raise ValueError(f"env: a gated residual reads the observation table of a slosh_gym env; "

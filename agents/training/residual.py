@@ -14,7 +14,7 @@ command, each env step, as training did.
 
 ``residual.gate_deg: G`` scales the residual by g = min(1, theta / G) of the observed attitude
 error before it is added, ``clip(b + g * clip(a, -2, 2), -1, 1)``: full authority far from the
-target, the baseline's command at it (``agents.policies.residual_gate``).
+target, the baseline's command at it (``agents.runs.residual``).
 """
 
 from __future__ import annotations
