@@ -18,9 +18,11 @@ drops every kernel's cache when any file of ``slosh_gym/envs`` or the core chang
   the same functions as plain Python, so each mutant is tested on its own source, in the same
   IEEE double arithmetic. Only covering tests that pass that way are listed (the unmutated run
   is checked first).
-- ``"fresh"``: compiled code that needs numba (record arrays in ``envs/kernels.py``): an empty
-  cache folder for every run, the unmutated one included, so every mutant recompiles the
-  kernels (a minute or more each) and the timeout allows for it.
+- ``"fresh"``: compiled code of ``slosh_gym/envs`` that needs numba (record arrays in
+  ``envs/kernels.py``): every mutant recompiles the env kernels in a cache folder of its own. That
+  folder starts with the compiled core and allocator of the unmutated run (``BELOW_ENVS``): the
+  layers contract (``pyproject.toml``) forbids them to import ``slosh_gym.envs``, so no mutant of
+  it can make their cache stale, and keeping it cuts a mutant's run by about 70 s here.
 
 The mutants are made in a copy of the working tree (``benchmarks/.mutation/tree``, or
 ``tree-<revision>`` with ``--revision``), refreshed at every run, never in the checkout itself:
@@ -84,6 +86,9 @@ class Scope:
     jit: str  # "cached", "off" or "fresh"
 
 
+# the packages whose compiled code cannot depend on slosh_gym/envs: the layers contract in pyproject.toml puts
+# them below it (the physics and the allocator), so a "fresh" scope keeps their warmed cache for every mutant
+BELOW_ENVS = ("slosh_gym", "slosh_gym/dynamics")
 # the independent checks of the assembled equations: the direct mass-matrix solve and the Basilisk-free
 # reference model of the fully coupled terms
 CORE_TESTS = ("tests/dynamics/test_direct_solve.py", "tests/validation/test_validation_without_basilisk.py")
@@ -284,19 +289,53 @@ def is_equivalent(item: WorkItem, result: WorkResult, entries: Iterable[dict]) -
     return None
 
 
-def _test(scope: Scope, mutations: tuple, timeout: float) -> WorkResult:
+def numba_cache_folder(package: Path) -> str:
+    """The folder under ``NUMBA_CACHE_DIR`` where numba keeps the functions of the files in
+    ``package``: the directory's name and the SHA-1 of its absolute path (numba's cache locator
+    for a user-provided cache directory)."""
+    path = str(package.resolve())
+    return f"{package.resolve().name}_{hashlib.sha1(path.encode()).hexdigest()}"
+
+
+def _test(scope: Scope, mutations: tuple, timeout: float, core_cache: Path | None = None) -> WorkResult:
     """Apply ``mutations`` (none: the unmutated run), run the scope's tests, undo them; with
-    numba ``"fresh"`` in an empty cache folder of its own."""
+    numba ``"fresh"`` in a cache folder of its own that starts as a copy of ``core_cache``
+    (empty when None)."""
     if scope.jit != "fresh":
         return mutate_and_test(mutations, test_command(scope), timeout)
     shared = os.environ["NUMBA_CACHE_DIR"]
     own = tempfile.mkdtemp(prefix="numba-", dir=STATE)
+    if core_cache is not None:
+        shutil.copytree(core_cache, own, dirs_exist_ok=True)
     os.environ["NUMBA_CACHE_DIR"] = own
     try:
         return mutate_and_test(mutations, test_command(scope), timeout)
     finally:
         os.environ["NUMBA_CACHE_DIR"] = shared
         shutil.rmtree(own, ignore_errors=True)
+
+
+def _warm_core_cache(scope: Scope, tree: Path) -> tuple[WorkResult, Path]:
+    """The unmutated run of a ``"fresh"`` scope, in an empty cache folder, and the part of that
+    cache that no mutant of ``slosh_gym/envs`` can make stale (``BELOW_ENVS``), kept for the mutants."""
+    if not scope.module.startswith("slosh_gym/envs/"):
+        raise ValueError(f'numba "fresh" is for modules of slosh_gym/envs, not {scope.module}')
+    warm = Path(tempfile.mkdtemp(prefix="numba-warm-", dir=STATE))
+    shared = os.environ["NUMBA_CACHE_DIR"]
+    os.environ["NUMBA_CACHE_DIR"] = str(warm)
+    try:
+        result = mutate_and_test((), test_command(scope), 3600)
+    finally:
+        os.environ["NUMBA_CACHE_DIR"] = shared
+    core = STATE / "numba-core"
+    shutil.rmtree(core, ignore_errors=True)
+    core.mkdir()
+    for package in BELOW_ENVS:
+        folder = warm / numba_cache_folder(tree / package)
+        if folder.is_dir():
+            shutil.copytree(folder, core / folder.name)
+    shutil.rmtree(warm, ignore_errors=True)
+    return result, core
 
 
 def _present_tests(name: str, scope: Scope) -> Scope:
@@ -335,7 +374,10 @@ def run_scope(name: str, scope: Scope, max_mutants: int | None, retest: bool, fr
     if not todo:
         return
     start = time.perf_counter()
-    baseline = _test(scope, (), timeout=3600)
+    if scope.jit == "fresh":
+        baseline, core_cache = _warm_core_cache(scope, tree)
+    else:
+        baseline, core_cache = _test(scope, (), timeout=3600), None
     elapsed = time.perf_counter() - start
     if baseline.test_outcome != TestOutcome.SURVIVED:
         sys.exit(f"{name}: the unmutated tests fail (numba: {scope.jit}):\n{baseline.output}")
@@ -343,7 +385,7 @@ def run_scope(name: str, scope: Scope, max_mutants: int | None, retest: bool, fr
     print(f"  unmutated run {elapsed:.0f} s; timeout per mutant {timeout:.0f} s", flush=True)
     for n, item in enumerate(todo, 1):
         here = tuple(evolve(m, module_path=Path(scope.module)) for m in item.mutations)  # in this tree
-        result = _test(scope, here, timeout)
+        result = _test(scope, here, timeout, core_cache)
         db.set_result(item.job_id, result)
         m = item.mutations[0]
         print(f"  [{n}/{len(todo)}] {scope.module}:{m.start_pos[0]} {m.operator_name}: "
