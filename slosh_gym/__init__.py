@@ -26,6 +26,7 @@ ENVIRONMENTS = {
     "SloshGym/ThrustSteering-v0": ("steering:ThrustSteeringEnv", "steering:ThrustSteeringVectorEnv", 1000),
     "SloshGym/ThrustSteering-v1": ("steering:ThrustSteeringV1Env", "steering:ThrustSteeringV1VectorEnv", 1000),
     "SloshGym/PitchProgram-v0": ("pitch_program:PitchProgramEnv", "pitch_program:PitchProgramVectorEnv", 1000),
+    "SloshGym/PitchProgram-v1": ("pitch_program:PitchProgramV1Env", "pitch_program:PitchProgramV1VectorEnv", 1000),
     "SloshGym/SpinNutation-v0": ("spin:SpinNutationEnv", "spin:SpinNutationVectorEnv", 30000),
     "SloshGym/SpinNutationBurn-v0": ("spin:SpinNutationBurnEnv", "spin:SpinNutationBurnVectorEnv", 5000),
 }

@@ -26,6 +26,8 @@ BURN_METRICS = ("delta_v_loss", "settling_time_s", "final_error_deg", "delta_v_d
                 "rms_error_deg", "propellant_used_kg")
 STEERING_METRICS = ("delta_v_loss", "manoeuvre_settling_time_s", "final_error_deg", "manoeuvre_residual_error_deg",
                     "propellant_used_kg")
+PITCH_METRICS = ("delta_v_loss", "programme_rms_error_deg", "programme_peak_error_deg", "final_error_deg",
+                 "propellant_used_kg")
 HEADLINE_METRICS = {
     "SloshGym/Pointing-v0": ("settling_time_s", "rms_error_deg", "final_error_deg", "propellant_used_kg"),
     "SloshGym/Burn-v0": BURN_METRICS,
@@ -33,8 +35,8 @@ HEADLINE_METRICS = {
     "SloshGym/Burn-v2": BURN_METRICS,
     "SloshGym/ThrustSteering-v0": STEERING_METRICS,
     "SloshGym/ThrustSteering-v1": STEERING_METRICS,
-    "SloshGym/PitchProgram-v0": ("delta_v_loss", "programme_rms_error_deg", "programme_peak_error_deg",
-                                 "final_error_deg", "propellant_used_kg"),
+    "SloshGym/PitchProgram-v0": PITCH_METRICS,
+    "SloshGym/PitchProgram-v1": PITCH_METRICS,
     # the error is the nutation angle; what ANC is judged on is the propellant it takes to keep it small
     "SloshGym/SpinNutation-v0": ("propellant_used_kg", "rms_error_deg", "final_error_deg"),
     "SloshGym/SpinNutationBurn-v0": ("propellant_used_kg", "rms_error_deg", "final_error_deg"),

@@ -54,6 +54,8 @@ SloshGym/ThrustSteering-v1: *burn
 
 SloshGym/PitchProgram-v0: *burn
 
+SloshGym/PitchProgram-v1: *burn
+
 SloshGym/SpinNutation-v0: &spin
   n_envs: 16
   n_timesteps: !!float 3e6

@@ -1,9 +1,11 @@
-"""SloshGym/PitchProgram-v0: follow a guidance pitch programme (constant-rate turns of the
-commanded thrust direction) while the main engine fires and the propellant sloshes."""
+"""SloshGym/PitchProgram-v0 and -v1: follow a guidance pitch programme (constant-rate turns of the
+commanded thrust direction) while the main engine fires and the propellant sloshes (v1: torque
+actions allocated to the RCS)."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 
 from slosh_gym.envs import burn, records
 from slosh_gym.envs.core import DIAGNOSTICS, SloshEnv, TaskModel, TaskSpec
@@ -24,6 +26,7 @@ def observation(m: TaskModel) -> Sequence[Entry]:
 SPEC = TaskSpec(env_id="SloshGym/PitchProgram-v0", default_task="pitch_program", target=records.THRUST_AXIS,
                 burn=True, steering=True, observation=observation,
                 diagnostics=(*DIAGNOSTICS, "delta_v_achieved", "delta_v_loss", "manoeuvre"))
+SPEC_V1 = replace(SPEC, env_id="SloshGym/PitchProgram-v1", default_task="pitch_program_v1")
 
 
 class PitchProgramEnv(SloshEnv):
@@ -149,12 +152,57 @@ class PitchProgramEnv(SloshEnv):
     ## Version History
 
     * v0: Initial version.
+    * v1: `PitchProgramV1Env`, the agent commands a body torque that the env allocates to the RCS.
     """
 
     task_spec = SPEC
+
+
+class PitchProgramV1Env(PitchProgramEnv):
+    """
+    ## Description
+
+    `PitchProgram-v0`'s task (the same vehicle, burn, pitch programme, reward, starting state and
+    randomisation), with the action a body torque instead of twelve throttles: the env allocates
+    it to the RCS as flight software does, so a policy learns attitude control, not thruster
+    allocation (as `ThrustSteering-v1` does for `ThrustSteering-v0`).
+
+    ## Action Space
+
+    `Box(-1, 1, (3,), float32)` (`action_mode: rcs_torque`): the torque command L_i = a_i * s_i
+    about body axis i, with s the share `rcs_torque_fraction` (default 140 / 144) of the RCS's
+    pure-torque authority about the nominal centre of mass (the couples' (144, 144, 64) N m for
+    `kick_stage`), so s = (140, 140, 62.2) N m (`env.unwrapped.model.rcs_torque_scale`): the
+    140 N m torque limit of the strongest classical baseline's gain search
+    (`mrp_pd_ff@pitch_slosh`). Each step the env allocates L to the thrusters about the current
+    centre of mass with the classical baselines' allocator (`slosh_gym.allocation`): met exactly
+    inside the envelope, scaled down with its direction kept outside it, at least propellant, from
+    the thrusters' nominal positions, thrust and flow. The allocated throttles drain the tank.
+
+    ## Observation Space
+
+    As v0, with `previous_action` the previous torque action (3 components), so 14 components.
+
+    ## Rewards
+
+    As v0; the effort term e is the mean of the squared torque actions (the throttles' cost is
+    the propellant term).
+
+    ## Version History
+
+    * v1: Initial version (torque actions allocated to the RCS).
+    """
+
+    task_spec = SPEC_V1
 
 
 class PitchProgramVectorEnv(SloshVectorEnv):
     """N ``PitchProgramEnv`` spacecraft in one batch (``gym.make_vec("SloshGym/PitchProgram-v0")``)."""
 
     task_spec = SPEC
+
+
+class PitchProgramV1VectorEnv(SloshVectorEnv):
+    """N ``PitchProgramV1Env`` spacecraft in one batch (``gym.make_vec("SloshGym/PitchProgram-v1")``)."""
+
+    task_spec = SPEC_V1

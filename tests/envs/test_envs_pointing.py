@@ -19,7 +19,7 @@ from tests.helpers import NO_RANDOMIZATION, STILL, dcm, mrp_of, relative_drift, 
 
 # the newest version of every task (making an older one warns that it is out of date)
 CURRENT_VERSIONS = ["SloshGym/Pointing-v1", "SloshGym/Burn-v2", "SloshGym/ThrustSteering-v1",
-                    "SloshGym/PitchProgram-v0"]
+                    "SloshGym/PitchProgram-v1"]
 
 
 def pd_action(obs: np.ndarray, max_rate: float) -> np.ndarray:

@@ -1,5 +1,6 @@
-"""The rcs_torque action mode (ThrustSteering-v1): the env allocates the commanded body torque to
-the RCS exactly as the classical baselines' allocator does, and drains what those throttles drain."""
+"""The rcs_torque action mode (ThrustSteering-v1, PitchProgram-v1, Burn-v2): the env allocates the
+commanded body torque to the RCS exactly as the classical baselines' allocator does, and drains what
+those throttles drain."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ from slosh_gym.dynamics.equations import mass_properties
 from slosh_gym.dynamics.layout import U_THROTTLE
 
 V0, V1 = "SloshGym/ThrustSteering-v0", "SloshGym/ThrustSteering-v1"
+PITCH_V0, PITCH_V1 = "SloshGym/PitchProgram-v0", "SloshGym/PitchProgram-v1"
 
 
 def _com(env) -> np.ndarray:
@@ -46,12 +48,13 @@ def test_the_torque_fraction_must_be_a_share(fraction) -> None:
         gym.make(V1, rcs_torque_fraction=fraction)
 
 
-def test_v1_steps_as_v0_with_the_baselines_allocation_of_its_torque_bit_for_bit() -> None:
+@pytest.mark.parametrize(("v0_id", "v1_id"), [(V0, V1), (PITCH_V0, PITCH_V1)])
+def test_v1_steps_as_v0_with_the_baselines_allocation_of_its_torque_bit_for_bit(v0_id: str, v1_id: str) -> None:
     """Same seed, same draws: v1 commanded torques, v0 the throttles agents.baselines.mrp allocates for
     them. Both run the same compiled allocator on the same CoM, so the throttles and the states
     (propellant, slosh, attitude) are equal bit for bit over 60 steps (measured: 0 difference)."""
     rng = np.random.default_rng(5)
-    one, zero = gym.make(V1), gym.make(V0)
+    one, zero = gym.make(v1_id), gym.make(v0_id)
     one.reset(seed=21)
     zero.reset(seed=21)
     a, b = one.unwrapped.spacecraft, zero.unwrapped.spacecraft
@@ -103,13 +106,40 @@ def test_thrusters_without_a_pure_torque_about_every_axis_are_refused() -> None:
         gym.make(V1, thrusters="rcs_tz_*")
 
 
-def test_v1_task_is_v0s_but_for_the_action_mode() -> None:
+@pytest.mark.parametrize(("v0_id", "v1_id", "fraction"), [(V0, V1, 0.55), (PITCH_V0, PITCH_V1, 140.0 / 144.0)])
+def test_v1_task_is_v0s_but_for_the_action_mode(v0_id: str, v1_id: str, fraction: float) -> None:
     import dataclasses
 
-    v0, v1 = gym.make(V0).unwrapped.task, gym.make(V1).unwrapped.task
+    v0, v1 = gym.make(v0_id).unwrapped.task, gym.make(v1_id).unwrapped.task
     changed = {f.name for f in dataclasses.fields(v0) if getattr(v0, f.name) != getattr(v1, f.name)}
     assert changed == {"name", "action_mode", "rcs_torque_fraction"}
-    assert (v1.action_mode, v1.rcs_torque_fraction) == ("rcs_torque", 0.55)
+    assert v1.action_mode == "rcs_torque"
+    assert v1.rcs_torque_fraction == pytest.approx(fraction, rel=1e-15)
+
+
+def test_pitch_program_v1s_torque_limit_is_the_baselines_and_the_baseline_flies_both_versions_alike() -> None:
+    """PitchProgram-v1's action 1 is the 140 N m torque limit of mrp_pd_ff@pitch_slosh's gain search on
+    the pitch and yaw couples (roll 140 / 144 of 64 N m), and that baseline, which allocates its own
+    torque on v0, flies the same programme on v1 through the env's allocation (not bit for bit: v0's
+    actions are its float32 throttles, v1's its float32 torque / scale; measured after 150 steps, half
+    the burn through two rate changes: 3.9e-8 relative at most over the state, 1.4e-7 over the metrics;
+    asserted with a margin of 7-25x)."""
+    from agents.policies.factory import load_policy
+
+    v0, v1 = gym.make(PITCH_V0), gym.make(PITCH_V1)
+    np.testing.assert_allclose(v1.unwrapped.model.rcs_torque_scale, [140.0, 140.0, 64.0 * 140.0 / 144.0], rtol=1e-12)
+    for env in (v0, v1):
+        policy = load_policy("baseline:mrp_pd_ff@pitch_slosh")
+        obs, _ = env.reset(seed=8)
+        policy.reset(env.unwrapped)
+        for _ in range(150):
+            obs, *_ = env.step(policy.act(obs, env.unwrapped))
+    a, b = v0.unwrapped.spacecraft, v1.unwrapped.spacecraft
+    np.testing.assert_allclose(a.x, b.x, rtol=1e-6, atol=1e-7)
+    out0, out1 = v0.unwrapped._out[0], v1.unwrapped._out[0]
+    assert out0["propellant_used_kg"] > 0.1
+    for key in ("propellant_used_kg", "delta_v_achieved", "delta_v_loss", "attitude_error_deg"):
+        assert out1[key] == pytest.approx(out0[key], rel=1e-6), key
 
 
 def test_burn_v2_is_burn_v1_with_the_torque_allocated_and_the_baseline_flies_both_alike() -> None:
