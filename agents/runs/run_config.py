@@ -35,7 +35,7 @@ from slosh_gym.checks import (
 from slosh_gym.resources import read_config
 
 if TYPE_CHECKING:
-    from slosh_gym.envs.observation import ObservationLayout
+    from slosh_gym.envs.core import TaskModel
 
 REPO = Path(__file__).resolve().parents[2]  # the source tree: agents/runs/ is two levels down
 
@@ -102,9 +102,10 @@ DEFAULTS: dict[str, Any] = {
     # extra training-only reward terms (agents.training.sb3_engine.ShapedReward); evaluation reports the env's
     # own metrics. precision_weight * exp(-error/error_scale_deg - rate/rate_scale_deg_s) per step, plus
     # progress_weight * (error before - error after the step) [rad] (potential-based; the env must observe
-    # attitude_error or commanded_direction)
+    # attitude_error or commanded_direction), minus delta_v_weight * (the delta-V lost to misalignment in the step)
+    # [per m/s] (it sums to delta_v_weight * delta_v_loss * |delta-V| at the episode's end; tasks with a burn)
     "reward_shaping": {"precision_weight": 0.0, "error_scale_deg": 1.0, "rate_scale_deg_s": 0.05,
-                       "progress_weight": 0.0},
+                       "progress_weight": 0.0, "delta_v_weight": 0.0},
     # freq 0: no periodic evaluation; env_kwargs None: the training's
     "eval": {"freq": 100_000, "episodes": 32, "seed": 5_000, "env_kwargs": None},
     "checkpoint_freq": 250_000,  # 0: no periodic checkpoints (final/ and the last checkpoint are still saved)
@@ -238,7 +239,8 @@ SCHEMA: dict[str, Any] = {
         "log_std_init": check_number,
     },
     "reward_shaping": {"precision_weight": check_non_negative, "error_scale_deg": check_positive,
-                       "rate_scale_deg_s": check_positive, "progress_weight": check_non_negative},
+                       "rate_scale_deg_s": check_positive, "progress_weight": check_non_negative,
+                       "delta_v_weight": check_non_negative},
     "eval": {"freq": _count(0), "episodes": _count(1), "seed": _count(0), "env_kwargs": _optional(_mapping)},
     "checkpoint_freq": _count(0),
     "rllib": {"num_env_runners": _count(0)},
@@ -255,9 +257,9 @@ def _check_section(path: str, data: Any, schema: Mapping[str, Any], optional: se
     return out
 
 
-def _check_env(path: str, env_id: str, env_kwargs: dict[str, Any]) -> ObservationLayout:
+def _check_env(path: str, env_id: str, env_kwargs: dict[str, Any]) -> TaskModel:
     """Build the env once (one sub-env) so that a bad kwarg fails now, naming ``path``; its
-    observation layout."""
+    task model (observation layout, engine)."""
     from agents.runs.envs import make_batch
 
     try:
@@ -265,9 +267,9 @@ def _check_env(path: str, env_id: str, env_kwargs: dict[str, Any]) -> Observatio
     except ValueError as exc:
         named = str(exc).startswith((f"{path}:", "env_id:"))
         raise (exc if named else ValueError(f"{path}: {exc}")) from None
-    observed = batch.model.observation
+    model = batch.model
     batch.close()
-    return observed
+    return model
 
 
 # observation entries that the progress shaping can read the error angle from (agents.training.sb3_engine)
@@ -296,7 +298,8 @@ def check_run_config(cfg: Mapping[str, Any]) -> dict[str, Any]:
             raise field_error(key, f"must be 0 (off) or >= num_envs ({out['num_envs']}): counted in steps of "
                                    f"all sub-envs together", value)
     ENGINES[out["engine"]].check(out)
-    observed = _check_env("env_kwargs", out["env_id"], out["env_kwargs"])
+    model = _check_env("env_kwargs", out["env_id"], out["env_kwargs"])
+    observed = model.observation
     progress = out["reward_shaping"]["progress_weight"]
     gate = out["residual"]["gate_deg"]
     if gate is not None and out["residual"]["baseline"] is None:
@@ -308,6 +311,10 @@ def check_run_config(cfg: Mapping[str, Any]) -> dict[str, Any]:
     if progress > 0.0 and not set(PROGRESS_ERRORS) & set(observed.names):
         raise field_error("reward_shaping.progress_weight", f"must be 0 for {out['env_id']}, which observes no error "
                           f"angle ({' or '.join(PROGRESS_ERRORS)}; it observes {list(observed.names)})", progress)
+    delta_v = out["reward_shaping"]["delta_v_weight"]
+    if delta_v > 0.0 and model.engine < 0:
+        raise field_error("reward_shaping.delta_v_weight", f"must be 0 for {out['env_id']}, whose task fires no engine "
+                          f"(the delta-V lost is measured over a burn)", delta_v)
     if out["asymmetric_critic"] and not any(e.privileged and e.size for e in observed.entries):
         raise field_error("asymmetric_critic", f"needs a privileged observation entry for the critic: set env_kwargs "
                           f"observe_slosh: true, on a spacecraft with slosh masses (the env observes "

@@ -47,6 +47,7 @@ def check_rllib_config(cfg: dict[str, Any]) -> None:
                ("asymmetric_critic", bool(cfg["asymmetric_critic"]), "must be false"),
                ("reward_shaping.precision_weight", float(rs["precision_weight"]) != 0.0, "must be 0"),
                ("reward_shaping.progress_weight", float(rs["progress_weight"]) != 0.0, "must be 0"),
+               ("reward_shaping.delta_v_weight", float(rs["delta_v_weight"]) != 0.0, "must be 0"),
                ("ppo.target_kl", cfg["ppo"]["target_kl"] is not None, "must be null (no early stop in RLlib)")]
     for field, bad, fix in refused:
         if bad:

@@ -11,6 +11,7 @@ shaping, the observation history (VecFrameStack), VecNormalize.
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, cast
 
@@ -28,6 +29,13 @@ def shaped_bonus(error_deg: np.ndarray, rate_deg_s: np.ndarray, shaping: dict[st
     w = float(shaping.get("precision_weight", 0.0))
     return w * np.exp(-np.asarray(error_deg) / float(shaping["error_scale_deg"])
                       - np.asarray(rate_deg_s) / float(shaping["rate_scale_deg_s"]))
+
+
+def lost_delta_v(infos: Sequence[dict[str, Any]]) -> np.ndarray:
+    """The delta-V lost to misalignment since each sub-env's reset [m/s]: the env's share lost
+    (``delta_v_loss``) times the delta-V gained (``delta_v_achieved``), so that the per-step
+    differences sum to the episode's final share times its final delta-V."""
+    return np.array([i["delta_v_loss"] * i["delta_v_achieved"] for i in infos])
 
 
 def action_repeat_wrapper(venv: Any, k: int) -> Any:
@@ -73,14 +81,17 @@ def _make_vec(cfg: dict[str, Any]):
     from slosh_gym.envs.sb3 import make_sb3_vec_env
 
     class ShapedReward(VecEnvWrapper):
-        """Adds shaped_bonus() of each step's attitude error and rate to the env's reward.
-        VecMonitor sits inside, so the logged episode returns stay the env's own."""
+        """Adds shaped_bonus() of each step's attitude error and rate to the env's reward, the
+        progress term and the delta-V lost in the step (run_config's reward_shaping). VecMonitor
+        sits inside, so the logged episode returns stay the env's own."""
 
         def __init__(self, venv: Any, shaping: dict[str, Any]) -> None:
             super().__init__(venv)
             self.shaping = shaping
             self.progress = float(shaping.get("progress_weight", 0.0))
+            self.delta_v = float(shaping.get("delta_v_weight", 0.0))
             self.prev: np.ndarray | None = None
+            self.lost = np.zeros(venv.num_envs)  # delta-V lost so far in each sub-env's episode [m/s]
             model = venv.get_attr("model")[0]
             self.observation = model.observation
             self.thrust_axis_B = np.asarray(model.constants[0]["axis"], dtype=np.float64)
@@ -108,6 +119,9 @@ def _make_vec(cfg: dict[str, Any]):
             if self.progress and self.prev is not None:
                 extra = extra + self.progress * (self.prev - np.radians(err))
             self.prev = self._angle(obs)  # the next episode's first state where done
+            if self.delta_v:
+                extra = extra - self.delta_v * (lost_delta_v(infos) - self.lost)
+                self.lost = np.where(dones, 0.0, lost_delta_v(infos))
             return obs, (rewards + extra).astype(np.float32), dones, infos
 
     venv: VecEnv = make_sb3_vec_env(cfg["env_id"], num_envs=cfg["num_envs"], **cfg["env_kwargs"])
@@ -119,7 +133,7 @@ def _make_vec(cfg: dict[str, Any]):
     if int(cfg["action_repeat"]) > 1:
         venv = action_repeat_wrapper(venv, int(cfg["action_repeat"]))
     rs = cfg["reward_shaping"]
-    if float(rs.get("precision_weight", 0.0)) > 0.0 or float(rs.get("progress_weight", 0.0)) > 0.0:
+    if any(float(rs.get(key, 0.0)) > 0.0 for key in ("precision_weight", "progress_weight", "delta_v_weight")):
         venv = ShapedReward(venv, cfg["reward_shaping"])
     if int(cfg["observation_history"]) > 1:  # above action repeat: one stacked frame per decision
         venv = VecFrameStack(venv, n_stack=int(cfg["observation_history"]))

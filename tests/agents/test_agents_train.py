@@ -114,3 +114,33 @@ def test_progress_shaping_without_an_observed_error_is_refused_before_anything_i
     with pytest.raises(ValueError, match=r"reward_shaping.progress_weight: must be 0 for SloshGym/Burn-v0"):
         train("burn_ppo", output_dir=tmp_path / "out", progress_bar=False)
     assert not (tmp_path / "out").exists()
+
+
+def test_delta_v_shaping_sums_to_its_weight_times_the_delta_v_lost_over_the_episode():
+    """The per-step terms telescope: over a whole episode the shaped rewards minus the env's are
+    -delta_v_weight * delta_v_loss * delta_v_achieved of its last step (measured to 2e-7 relative:
+    the shaped rewards are float32), whether the burn ends or the rate limit ends it early."""
+    from agents.training.sb3_engine import _make_vec
+
+    cfg = load_run_config("pitch_program_v1_ppo")
+    only_delta_v = {**cfg["reward_shaping"], "precision_weight": 0.0, "progress_weight": 0.0, "delta_v_weight": 1e3}
+    venv = _make_vec({**cfg, "num_envs": 2, "reward_shaping": only_delta_v})
+    venv.seed(3)
+    venv.reset()
+    rng = np.random.default_rng(0)
+    shaped, ended = np.zeros(2), [None, None]
+    for _ in range(400):
+        _, rewards, dones, infos = venv.step(rng.uniform(-0.3, 0.3, (2, 3)).astype(np.float32))
+        shaped += np.where([e is None for e in ended], rewards, 0.0)
+        for i in np.flatnonzero(dones):
+            ended[i] = ended[i] or infos[i]
+    for i, info in enumerate(ended):
+        lost = info["delta_v_loss"] * info["delta_v_achieved"]
+        assert lost > 1e-3  # random torques misalign the burn: the term is not trivially zero
+        assert shaped[i] - info["episode"]["r"] == pytest.approx(-1e3 * lost, rel=1e-5)
+
+
+def test_delta_v_shaping_needs_a_burn():
+    with pytest.raises(ValueError, match=r"reward_shaping.delta_v_weight: must be 0 for SloshGym/Pointing-v1, whose "
+                                         r"task fires no engine"):
+        load_run_config({"env_id": "SloshGym/Pointing-v1", "reward_shaping": {"delta_v_weight": 1.0}})
