@@ -162,3 +162,21 @@ kernels:
       "is not" compares them as "!=" does. Shown by the scope's tests: the diverging step is still
       reported (tests/envs/test_envs_step.py::test_a_diverging_state_raises_dynamics_diverged) and
       every other step still steps.
+desaturation:
+  - operator: core/ReplaceBinaryOperator_Add_Sub
+    original: "omega_w = x[x_of(ip, REACTION_WHEEL, k) + X_RW_OMEGA]"
+    mutated: "omega_w = x[x_of(ip, REACTION_WHEEL, k) - X_RW_OMEGA]"
+    reason: X_RW_OMEGA is 0 (the wheel speed is the wheel's only state), so + and - give the same index.
+sensing:
+  - operator: core/ReplaceComparisonOperator_Eq_Lt
+    original: "if t.gyro_noise == 0.0 and t.gyro_walk == 0.0:"
+    mutated: "if t.gyro_noise < 0.0 and t.gyro_walk == 0.0:"
+    reason: >-
+      The early return is a shortcut. Without it, with no noise and no walk, the general expression adds
+      the bias (which stays zero when the walk is 0) and 0 times finite normals to omega: omega again,
+      bit for bit (a -0.0 component becomes +0.0, which compares equal).
+  - operator: core/ReplaceComparisonOperator_Eq_LtE
+    original: "if t.gyro_noise == 0.0 and t.gyro_walk == 0.0:"
+    mutated: "if t.gyro_noise <= 0.0 and t.gyro_walk == 0.0:"
+    reason: >-
+      The task's validation refuses a negative gyro.noise_deg_s, so <= 0 is true exactly when == 0 is.

@@ -24,7 +24,8 @@ _WHITE, _WALK = np.uint64(0), np.uint64(4)
 
 @inline
 def noise_uniform(key, n):
-    """Uniform sample n of stream ``key`` (both uint64), in (0, 1)."""
+    """Uniform sample n of stream ``key`` (both uint64), in (0, 1]: never 0, so the Box-Muller
+    logarithm stays finite (the top word rounds to 1.0, a radius of 0)."""
     z = key + (n + np.uint64(1)) * _GOLDEN
     z = (z ^ (z >> _S30)) * _MIX1
     z = (z ^ (z >> _S27)) * _MIX2

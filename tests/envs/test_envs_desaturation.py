@@ -125,6 +125,26 @@ def test_invalid_desaturation_is_rejected_by_field(desaturation: dict[str, Any],
             spacecraft=PRESET, action_mode="wheels", desaturation=desaturation)
 
 
+@pytest.mark.parametrize(("extra", "accepted"), [(4, True), (5, False)])
+def test_desaturation_fires_up_to_16_thrusters(extra: int, accepted: bool) -> None:
+    """The preset's 12 RCS thrusters and 4 more (copies of the first, renamed) are the 16 the compiled law
+    has room for; a 17th is refused by name before anything is built."""
+    from slosh_gym.config import load_spacecraft_config, to_dict
+
+    sc = to_dict(load_spacecraft_config(PRESET))
+    rcs = [t for t in sc["thrusters"] if t["name"].startswith("rcs_")]
+    sc["thrusters"] += [{**rcs[0], "name": f"rcs_extra_{k}"} for k in range(extra)]
+    make = lambda: PointingEnv(spacecraft=sc, action_mode="wheels", randomization=NO_RANDOMIZATION,  # noqa: E731
+                               desaturation={"enabled": True})
+    if accepted:
+        env = make()
+        env.reset(seed=0)
+        env.step(np.zeros(4))
+    else:
+        with pytest.raises(ValueError, match=r"task.desaturation.thrusters: must match 1 to 16 thrusters .*: 17\)"):
+            make()
+
+
 def test_desaturation_never_fires_the_burn_engine() -> None:
     with pytest.raises(ValueError, match="task.desaturation.thrusters: must not match the burn engine 'main_engine'"):
         BurnEnv(spacecraft=PRESET, action_mode="wheels", desaturation={"enabled": True, "thrusters": "*"})

@@ -46,6 +46,23 @@ def test_white_gyro_noise_has_zero_mean_the_stated_sigma_and_no_memory() -> None
     np.testing.assert_array_less(np.abs(axes), Z / math.sqrt(n))
 
 
+def test_white_gyro_noise_is_normal_and_its_axes_are_independent_not_only_uncorrelated() -> None:
+    """Each axis's errors follow N(0, sigma) (Kolmogorov-Smirnov; D within its bound for a false
+    failure of 6e-5), and the squares are uncorrelated across axes and steps: Box-Muller pairs that
+    shared a uniform would give uncorrelated but dependent components."""
+    from scipy import stats
+
+    e = rate_errors(SpinNutationEnv(gyro={"noise_deg_s": SIGMA}), seed=5, steps=STEPS)
+    n = e.shape[0]
+    d_max = math.sqrt(math.log(2.0 / 6e-5) / (2.0 * n))  # P(D > d) <= 2 exp(-2 n d^2)
+    for k in range(3):
+        assert stats.kstest(e[:, k], "norm", args=(0.0, SIGMA)).statistic < d_max, k
+    sq = e**2
+    np.testing.assert_array_less(np.abs(np.corrcoef(sq.T)[np.triu_indices(3, 1)]), Z / math.sqrt(n))
+    np.testing.assert_array_less(np.abs([np.corrcoef(sq[:-1, k], sq[1:, k])[0, 1] for k in range(3)]),
+                                 Z / math.sqrt(n))
+
+
 def test_gyro_bias_walks_from_zero_in_steps_of_the_stated_sigma() -> None:
     env = SpinNutationEnv(gyro={"bias_walk_deg_s_per_sqrt_s": WALK})
     e = rate_errors(env, seed=4, steps=STEPS)
