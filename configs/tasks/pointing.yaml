@@ -7,6 +7,7 @@ action_mode: torque                 # torque | thrusters | both | wheels | rcs_t
 max_torque: 2.0                     # N m per body axis (torque modes)
 thrusters: "rcs_*"                  # glob of the thruster names the agent throttles (thruster modes)
 rcs_torque_fraction: 1.0            # rcs_torque: torque of action 1 = this share of the RCS's pure-torque authority
+rcs_zero_force: false               # rcs_torque: allocate couples only (no net RCS force: nothing pushes the path)
 thruster_action: affine             # throttle = (a + 1) / 2 (affine, -1 is off) | max(a, 0) (positive, 0 is off)
 control_period: 0.2                 # s per env step; inputs are held over it
 integrator_dt: 0.2                  # s per RK4 step; control_period must be a whole multiple

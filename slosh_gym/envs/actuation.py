@@ -65,13 +65,16 @@ def apply_action(action, a, u, ep, agent_thr, tc):
     return True
 
 
+RCS_ROWS = 6  # rows of allocate_rcs's matrix at most: the torque, then the net force (rcs_zero_force)
+
+
 @jit
 def rcs_work_size(ip):
-    """Length of allocate_rcs's scratch: the mass properties (13), the torque matrix W (3, n), the
-    command (3), the throttles (n) and the allocator's work, for n = all the thrusters (the
-    agent's RCS thrusters are some of them)."""
+    """Length of allocate_rcs's scratch: the mass properties (13), the matrix W (up to 6 rows, n
+    columns), the command (6), the throttles (n) and the allocator's work, for n = all the
+    thrusters (the agent's RCS thrusters are some of them)."""
     n = count(ip, THRUSTER)
-    return 13 + 3 * n + 3 + n + allocation_work_size(3, n)
+    return 13 + RCS_ROWS * n + RCS_ROWS + n + allocation_work_size(RCS_ROWS, n)
 
 
 @jit
@@ -80,26 +83,33 @@ def allocate_rcs(p, ip, x, u, a, agent_thr, tc, s):
     allocated to the agent's thrusters about the current centre of mass by
     ``slosh_gym.allocation`` (the classical baselines' allocator: met exactly inside the RCS
     envelope, scaled down with its direction kept outside it, least propellant), from their
-    nominal positions, forces and flows; the throttles into u. s: scratch of ``rcs_work_size``
-    (nothing is allocated). Returns the allocator's status (0: optimal)."""
+    nominal positions, forces and flows; with ``rcs_zero_force`` their net force is zero too
+    (three more rows of W, their commands 0: couples only). The throttles into u. s: scratch of
+    ``rcs_work_size`` (nothing is allocated). Returns the allocator's status (0: optimal)."""
     t = tc[0]
     if t.a_rcs_torque_B < 0:
         return 0
     n = agent_thr.shape[0]
+    m = RCS_ROWS if t.rcs_zero_force else 3
     mp = s[:13]
-    W = s[13:13 + 3 * n].reshape((3, n))
-    command = s[13 + 3 * n:16 + 3 * n]
-    thr = s[16 + 3 * n:16 + 4 * n]
-    work = s[16 + 4 * n:16 + 4 * n + allocation_work_size(3, n)]
+    W = s[13:13 + m * n].reshape((m, n))
+    command = s[13 + RCS_ROWS * n:13 + RCS_ROWS * n + m]
+    thr = s[13 + RCS_ROWS * (n + 1):13 + RCS_ROWS * (n + 1) + n]
+    start = 13 + RCS_ROWS * (n + 1) + n
+    work = s[start:start + allocation_work_size(m, n)]
     mass_properties(p, ip, x, mp)
     r_c = v.load3(mp, 1)
     for k in range(n):
         col = v.cross(v.sub(v.load3(t.rcs_r[k], 0), r_c), v.load3(t.rcs_f[k], 0))
         for i in range(3):
             W[i, k] = col[i]
+            if m == RCS_ROWS:
+                W[3 + i, k] = t.rcs_f[k][i]
     for i in range(3):
         command[i] = a[t.a_rcs_torque_B + i] * t.rcs_scale[i]
-    _, status = allocate_compiled(W, command, t.rcs_cost[:n], allocation_iterations(3, n), thr, work)
+    for i in range(3, m):
+        command[i] = 0.0
+    _, status = allocate_compiled(W, command, t.rcs_cost[:n], allocation_iterations(m, n), thr, work)
     for k in range(n):
         u[t.agent_u[k]] = thr[k]
     return status

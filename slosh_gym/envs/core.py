@@ -192,6 +192,7 @@ class TaskModel:
             tc["rcs_r"][0, :len(thrusters)] = [t.r_ThB_B for t in thrusters]
             tc["rcs_f"][0, :len(thrusters)] = rcs_force_matrix(thrusters).T
             tc["rcs_cost"][0, :len(thrusters)] = propellant_rates(thrusters)
+            tc["rcs_zero_force"] = task.rcs_zero_force
         tc["burn_steps"] = 0 if task.burn is None else round(task.burn.duration / task.control_period)
         manoeuvres = () if task.steering is None else task.steering.manoeuvres
         tc["n_manoeuvres"] = len(manoeuvres)

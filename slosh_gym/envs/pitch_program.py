@@ -164,8 +164,9 @@ class PitchProgramV1Env(PitchProgramEnv):
 
     `PitchProgram-v0`'s task (the same vehicle, burn, pitch programme, reward, starting state and
     randomisation), with the action a body torque instead of twelve throttles: the env allocates
-    it to the RCS as flight software does, so a policy learns attitude control, not thruster
-    allocation (as `ThrustSteering-v1` does for `ThrustSteering-v0`).
+    it to the RCS as flight software does during a burn, with couples only, so a policy learns
+    attitude control, not thruster allocation (as `ThrustSteering-v1` does for `ThrustSteering-v0`),
+    and the RCS does not push the vehicle off its path.
 
     ## Action Space
 
@@ -175,9 +176,17 @@ class PitchProgramV1Env(PitchProgramEnv):
     `kick_stage`), so s = (140, 140, 62.2) N m (`env.unwrapped.model.rcs_torque_scale`): the
     140 N m torque limit of the strongest classical baseline's gain search
     (`mrp_pd_ff@pitch_slosh`). Each step the env allocates L to the thrusters about the current
-    centre of mass with the classical baselines' allocator (`slosh_gym.allocation`): met exactly
-    inside the envelope, scaled down with its direction kept outside it, at least propellant, from
-    the thrusters' nominal positions, thrust and flow. The allocated throttles drain the tank.
+    centre of mass with the classical baselines' allocator (`slosh_gym.allocation`) and a net RCS
+    force of zero (`rcs_zero_force: true`: couples only): met exactly inside the envelope, scaled
+    down with its direction kept outside it, at least propellant, from the thrusters' nominal
+    positions, thrust and flow. The allocated throttles drain the tank.
+
+    Why couples: the least-propellant allocation of a torque alone fires single thrusters about
+    the offset CoM, and their side force is what the burn loses. For `mrp_pd_ff@pitch_slosh` so
+    allocated (`rcs_zero_force: false`) the delta-V lost is 0.053 % (100 episodes, seeds
+    60000..60099), nearly all of it the RCS's side force ((F_side / F)^2 / 2 over the burn: 0.061 %
+    of 0.064 % on 5 of them) and almost none its thrust-axis error (0.0002 %); with couples only
+    it loses 0.0005 % for 0.011 kg more propellant (3.039 against 3.028 kg, the engine's included).
 
     ## Observation Space
 

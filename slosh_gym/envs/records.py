@@ -102,6 +102,7 @@ TASK = np.dtype([
     ("rcs_r", np.float64, (MAX_RCS_THRUSTERS, 3)),  # [m] agent thruster k's position in B (nominal)
     ("rcs_f", np.float64, (MAX_RCS_THRUSTERS, 3)),  # [N] its force at full throttle in B (nominal)
     ("rcs_cost", np.float64, MAX_RCS_THRUSTERS),  # [kg/s] its propellant flow at full throttle (nominal)
+    ("rcs_zero_force", np.bool_),  # the allocation also makes the net force of the agent's thrusters zero
     # nutation control (SPIN_AXIS tasks)
     ("max_nutation", np.float64),  # [rad] termination bound and the attitude term's scale
     ("transverse_scale", np.float64),  # [rad/s] observation scale of omega_1, omega_2

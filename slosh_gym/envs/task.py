@@ -160,6 +160,7 @@ class TaskConfig:
     max_torque: float  # [N m] per body axis, before randomisation
     thrusters: str  # glob pattern (fnmatch) of the thruster names the agent throttles
     rcs_torque_fraction: float  # in (0, 1]: rcs_torque's torque of action 1, a share of the RCS's pure-torque authority
+    rcs_zero_force: bool  # rcs_torque: the allocation also makes the net RCS force zero (couples only)
     thruster_action: str  # one of THRUSTER_ACTIONS: how a thruster's action becomes its throttle
     control_period: float  # [s] per env step
     integrator_dt: float  # [s] RK4 step; control_period is a whole multiple of it
@@ -240,6 +241,14 @@ def _share(path: str, value: Any) -> float:
     if not 0.0 < value <= 1.0:
         raise field_error(path, "must lie in (0, 1]", value)
     return value
+
+
+def _rcs_zero_force(value: Any, mode: str) -> bool:
+    zero = check_bool("task.rcs_zero_force", value)
+    if zero and mode != "rcs_torque":
+        raise field_error("task.rcs_zero_force", f"allocates the rcs_torque action: needs action_mode 'rcs_torque' "
+                                                 f"(got {mode!r})", value)
+    return zero
 
 
 def _between(path: str, value: Any, lo: float, hi: float) -> float:
@@ -419,6 +428,7 @@ def parse(data: Mapping[str, Any]) -> TaskConfig:
         max_torque=check_positive("task.max_torque", d["max_torque"]),
         thrusters=d["thrusters"],
         rcs_torque_fraction=_share("task.rcs_torque_fraction", d["rcs_torque_fraction"]),
+        rcs_zero_force=_rcs_zero_force(d["rcs_zero_force"], mode),
         thruster_action=d["thruster_action"],
         control_period=period,
         integrator_dt=dt,

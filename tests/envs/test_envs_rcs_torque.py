@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import slosh_gym  # noqa: F401
-from slosh_gym.allocation import allocate, propellant_rates, rcs_torque_matrix
+from slosh_gym.allocation import allocate, propellant_rates, rcs_force_matrix, rcs_torque_matrix
 from slosh_gym.dynamics.equations import mass_properties
 from slosh_gym.dynamics.layout import U_THROTTLE
 
@@ -48,13 +48,14 @@ def test_the_torque_fraction_must_be_a_share(fraction) -> None:
         gym.make(V1, rcs_torque_fraction=fraction)
 
 
-@pytest.mark.parametrize(("v0_id", "v1_id"), [(V0, V1), (PITCH_V0, PITCH_V1)])
-def test_v1_steps_as_v0_with_the_baselines_allocation_of_its_torque_bit_for_bit(v0_id: str, v1_id: str) -> None:
+@pytest.mark.parametrize(("v0_id", "v1_id", "v1_kwargs"), [(V0, V1, {}), (PITCH_V0, PITCH_V1, {"rcs_zero_force": False})])
+def test_v1_steps_as_v0_with_the_baselines_allocation_of_its_torque_bit_for_bit(v0_id: str, v1_id: str,
+                                                                                 v1_kwargs: dict) -> None:
     """Same seed, same draws: v1 commanded torques, v0 the throttles agents.baselines.mrp allocates for
     them. Both run the same compiled allocator on the same CoM, so the throttles and the states
     (propellant, slosh, attitude) are equal bit for bit over 60 steps (measured: 0 difference)."""
     rng = np.random.default_rng(5)
-    one, zero = gym.make(v1_id), gym.make(v0_id)
+    one, zero = gym.make(v1_id, **v1_kwargs), gym.make(v0_id)
     one.reset(seed=21)
     zero.reset(seed=21)
     a, b = one.unwrapped.spacecraft, zero.unwrapped.spacecraft
@@ -106,13 +107,14 @@ def test_thrusters_without_a_pure_torque_about_every_axis_are_refused() -> None:
         gym.make(V1, thrusters="rcs_tz_*")
 
 
-@pytest.mark.parametrize(("v0_id", "v1_id", "fraction"), [(V0, V1, 0.55), (PITCH_V0, PITCH_V1, 140.0 / 144.0)])
-def test_v1_task_is_v0s_but_for_the_action_mode(v0_id: str, v1_id: str, fraction: float) -> None:
+@pytest.mark.parametrize(("v0_id", "v1_id", "fraction", "zero_force"),
+                         [(V0, V1, 0.55, False), (PITCH_V0, PITCH_V1, 140.0 / 144.0, True)])
+def test_v1_task_is_v0s_but_for_the_action_mode(v0_id: str, v1_id: str, fraction: float, zero_force: bool) -> None:
     import dataclasses
 
     v0, v1 = gym.make(v0_id).unwrapped.task, gym.make(v1_id).unwrapped.task
     changed = {f.name for f in dataclasses.fields(v0) if getattr(v0, f.name) != getattr(v1, f.name)}
-    assert changed == {"name", "action_mode", "rcs_torque_fraction"}
+    assert changed == {"name", "action_mode", "rcs_torque_fraction"} | ({"rcs_zero_force"} if zero_force else set())
     assert v1.action_mode == "rcs_torque"
     assert v1.rcs_torque_fraction == pytest.approx(fraction, rel=1e-15)
 
@@ -120,13 +122,13 @@ def test_v1_task_is_v0s_but_for_the_action_mode(v0_id: str, v1_id: str, fraction
 def test_pitch_program_v1s_torque_limit_is_the_baselines_and_the_baseline_flies_both_versions_alike() -> None:
     """PitchProgram-v1's action 1 is the 140 N m torque limit of mrp_pd_ff@pitch_slosh's gain search on
     the pitch and yaw couples (roll 140 / 144 of 64 N m), and that baseline, which allocates its own
-    torque on v0, flies the same programme on v1 through the env's allocation (not bit for bit: v0's
-    actions are its float32 throttles, v1's its float32 torque / scale; measured after 150 steps, half
-    the burn through two rate changes: 3.9e-8 relative at most over the state, 1.4e-7 over the metrics;
-    asserted with a margin of 7-25x)."""
+    torque on v0, flies the same programme on v1 through the env's allocation of a torque alone (not
+    bit for bit: v0's actions are its float32 throttles, v1's its float32 torque / scale; measured after
+    150 steps, half the burn through two rate changes: 3.9e-8 relative at most over the state, 1.4e-7
+    over the metrics; asserted with a margin of 7-25x)."""
     from agents.policies.factory import load_policy
 
-    v0, v1 = gym.make(PITCH_V0), gym.make(PITCH_V1)
+    v0, v1 = gym.make(PITCH_V0), gym.make(PITCH_V1, rcs_zero_force=False)
     np.testing.assert_allclose(v1.unwrapped.model.rcs_torque_scale, [140.0, 140.0, 64.0 * 140.0 / 144.0], rtol=1e-12)
     for env in (v0, v1):
         policy = load_policy("baseline:mrp_pd_ff@pitch_slosh")
@@ -170,3 +172,43 @@ def test_burn_v2_is_burn_v1_with_the_torque_allocated_and_the_baseline_flies_bot
     out1, out2 = v1.unwrapped._out[0], v2.unwrapped._out[0]
     for key in ("propellant_used_kg", "delta_v_achieved", "delta_v_loss", "attitude_error_deg"):
         assert out2[key] == pytest.approx(out1[key], rel=1e-5), key
+
+
+def _net_force_and_torque(env, r_c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The agent thrusters' net force [N] and torque about r_c [N m], in B, as throttled."""
+    m = env.unwrapped.model
+    thrusters = [m.spacecraft_config.thrusters[k] for k in m.agent_thr]
+    u = env.unwrapped.spacecraft.u[U_THROTTLE + m.agent_thr]
+    return rcs_force_matrix(thrusters) @ u, rcs_torque_matrix(thrusters, r_c) @ u
+
+
+def test_zero_force_allocation_fires_couples_only_and_pays_for_them_in_propellant() -> None:
+    """PitchProgram-v1 allocates with rcs_zero_force: the torque is met exactly and the net RCS force is
+    zero (round-off), where the allocation of a torque alone pushes sideways; couples cost more throttle."""
+    rng = np.random.default_rng(2)
+    couples, alone = gym.make(PITCH_V1), gym.make(PITCH_V1, rcs_zero_force=False)
+    assert couples.unwrapped.task.rcs_zero_force and not alone.unwrapped.task.rcs_zero_force
+    couples.reset(seed=4)
+    alone.reset(seed=4)
+    forces, throttles = {id(couples): [], id(alone): []}, {id(couples): [], id(alone): []}
+    for _ in range(20):
+        action = rng.uniform(-0.5, 0.5, 3).astype(np.float32)
+        wanted = action.astype(float) * couples.unwrapped.model.rcs_torque_scale
+        alone.unwrapped.spacecraft.x[:] = couples.unwrapped.spacecraft.x  # the same state: the same CoM
+        for env in (couples, alone):
+            r_c = _com(env)  # the CoM the step allocates about
+            env.step(action)
+            force, torque = _net_force_and_torque(env, r_c)
+            np.testing.assert_allclose(torque, wanted, rtol=0, atol=1e-9)
+            forces[id(env)].append(np.linalg.norm(force))
+            throttles[id(env)].append(env.unwrapped.spacecraft.u[U_THROTTLE + env.unwrapped.model.agent_thr].sum())
+    assert max(forces[id(couples)]) < 1e-9  # [N]
+    assert max(forces[id(alone)]) > 5.0  # single thrusters: a side force
+    more = np.array(throttles[id(couples)]) - np.array(throttles[id(alone)])
+    assert more.min() >= -1e-9 and more.max() > 0.01
+
+
+def test_zero_force_allocation_needs_the_rcs_torque_action_mode() -> None:
+    with pytest.raises(ValueError, match=r"task.rcs_zero_force: allocates the rcs_torque action: needs action_mode "
+                                         r"'rcs_torque' \(got 'thrusters'\)"):
+        gym.make(PITCH_V0, rcs_zero_force=True)
