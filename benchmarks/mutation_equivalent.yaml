@@ -180,3 +180,16 @@ sensing:
     mutated: "if t.gyro_noise <= 0.0 and t.gyro_walk == 0.0:"
     reason: >-
       The task's validation refuses a negative gyro.noise_deg_s, so <= 0 is true exactly when == 0 is.
+guidance:
+  - operator: core/ReplaceComparisonOperator_Eq_LtE
+    original: "if n == 0:"
+    mutated: "if n <= 0:"
+    reason: >-
+      n is a ramp's length in control periods, never negative (the task's validation refuses a negative
+      manoeuvre duration), so <= 0 is true exactly when == 0 is.
+  - operator: core/ReplaceComparisonOperator_Gt_GtE
+    original: "if n > 0 and t.manoeuvre_step[k] <= ep.step < t.manoeuvre_step[k] + n:"
+    mutated: "if n >= 0 and t.manoeuvre_step[k] <= ep.step < t.manoeuvre_step[k] + n:"
+    reason: >-
+      For n = 0 (a step, not a ramp) the range start <= step < start + 0 is empty, so the condition is
+      false either way.
