@@ -48,7 +48,8 @@ def test_the_torque_fraction_must_be_a_share(fraction) -> None:
         gym.make(V1, rcs_torque_fraction=fraction)
 
 
-@pytest.mark.parametrize(("v0_id", "v1_id", "v1_kwargs"), [(V0, V1, {}), (PITCH_V0, PITCH_V1, {"rcs_zero_force": False})])
+@pytest.mark.parametrize(("v0_id", "v1_id", "v1_kwargs"),
+                         [(V0, V1, {}), (PITCH_V0, PITCH_V1, {"rcs_zero_force": False})])
 def test_v1_steps_as_v0_with_the_baselines_allocation_of_its_torque_bit_for_bit(v0_id: str, v1_id: str,
                                                                                  v1_kwargs: dict) -> None:
     """Same seed, same draws: v1 commanded torques, v0 the throttles agents.baselines.mrp allocates for
