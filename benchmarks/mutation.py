@@ -167,6 +167,13 @@ SCOPES: dict[str, Scope] = {
                        "tests/dynamics/test_allocation.py::test_the_allocators_propellant_cost_is_what_the_dynamics_burn"),
                       "off"),
     "pendulum": Scope("slosh_gym/dynamics/pendulum.py", CORE_TESTS + STEPPING_TESTS, "off"),
+    # the shared propellant logic (flow shares, burnout, feed-line torque) and the generated per-type loops,
+    # both moved out of equations.py by the effector plug-in; the burn's exact burnout and rocket equation
+    "propellant": Scope("slosh_gym/dynamics/propellant.py",
+                        (*CORE_TESTS, *STEPPING_TESTS,
+                         "tests/dynamics/test_burn.py::test_the_velocity_at_burnout_is_the_rocket_equations"), "off"),
+    "assembly": Scope("slosh_gym/dynamics/assembly.py", CORE_TESTS + STEPPING_TESTS, "off"),
+    "vec3": Scope("slosh_gym/dynamics/vec3.py", CORE_TESTS + STEPPING_TESTS, "off"),
     "equations": Scope("slosh_gym/dynamics/equations.py", CORE_TESTS + STEPPING_TESTS, "off"),
 }
 
