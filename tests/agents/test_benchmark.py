@@ -76,4 +76,5 @@ def test_every_shipped_benchmark_loads_and_judges_thrust_tasks_as_declared(name:
         assert task["env_id"].startswith("SloshGym/") and task["reference"].startswith("baseline:")
     if name == "learned_controllers":
         assert {t["env_id"]: t["metric"] for t in bench["tasks"].values()} == {
-            "SloshGym/ThrustSteering-v1": "delta_v_loss", "SloshGym/Burn-v2": "delta_v_loss"}
+            "SloshGym/ThrustSteering-v1": "delta_v_loss", "SloshGym/Burn-v2": "delta_v_loss",
+            "SloshGym/PitchProgram-v1": "delta_v_loss"}

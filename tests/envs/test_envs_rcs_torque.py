@@ -127,22 +127,27 @@ def test_pitch_program_v1s_torque_limit_is_the_baselines_and_the_baseline_flies_
     bit for bit: v0's actions are its float32 throttles, v1's its float32 torque / scale; measured after
     150 steps, half the burn through two rate changes: 3.9e-8 relative at most over the state, 1.4e-7
     over the metrics; asserted with a margin of 7-25x)."""
-    from agents.policies.factory import load_policy
-
     v0, v1 = gym.make(PITCH_V0), gym.make(PITCH_V1, rcs_zero_force=False)
     np.testing.assert_allclose(v1.unwrapped.model.rcs_torque_scale, [140.0, 140.0, 64.0 * 140.0 / 144.0], rtol=1e-12)
-    for env in (v0, v1):
-        policy = load_policy("baseline:mrp_pd_ff@pitch_slosh")
-        obs, _ = env.reset(seed=8)
-        policy.reset(env.unwrapped)
-        for _ in range(150):
-            obs, *_ = env.step(policy.act(obs, env.unwrapped))
-    a, b = v0.unwrapped.spacecraft, v1.unwrapped.spacecraft
-    np.testing.assert_allclose(a.x, b.x, rtol=1e-6, atol=1e-7)
-    out0, out1 = v0.unwrapped._out[0], v1.unwrapped._out[0]
+    out0, out1 = fly_both("baseline:mrp_pd_ff@pitch_slosh", v0, v1, steps=150, rtol=1e-6)
     assert out0["propellant_used_kg"] > 0.1
     for key in ("propellant_used_kg", "delta_v_achieved", "delta_v_loss", "attitude_error_deg"):
         assert out1[key] == pytest.approx(out0[key], rel=1e-6), key
+
+
+def fly_both(baseline: str, older, newer, steps: int, rtol: float) -> tuple:
+    """Fly the baseline on both versions from the same seed for ``steps``; their states agree to rtol
+    (atol 1e-7); the two episodes' outputs."""
+    from agents.policies.factory import load_policy
+
+    for env in (older, newer):
+        policy = load_policy(baseline)
+        obs, _ = env.reset(seed=8)
+        policy.reset(env.unwrapped)
+        for _ in range(steps):
+            obs, *_ = env.step(policy.act(obs, env.unwrapped))
+    np.testing.assert_allclose(older.unwrapped.spacecraft.x, newer.unwrapped.spacecraft.x, rtol=rtol, atol=1e-7)
+    return older.unwrapped._out[0], newer.unwrapped._out[0]
 
 
 def test_burn_v2_is_burn_v1_with_the_torque_allocated_and_the_baseline_flies_both_alike() -> None:
@@ -153,8 +158,6 @@ def test_burn_v2_is_burn_v1_with_the_torque_allocated_and_the_baseline_flies_bot
     (measured after 100 steps: 3.3e-6 relative at most over the state, 2.7e-8 absolute)."""
     import dataclasses
 
-    from agents.policies.factory import load_policy
-
     v1, v2 = gym.make("SloshGym/Burn-v1"), gym.make("SloshGym/Burn-v2")
     t1, t2 = v1.unwrapped.task, v2.unwrapped.task
     # (rcs_torque_fraction is 1 by default: the root task's, unused by v1's action mode)
@@ -162,15 +165,7 @@ def test_burn_v2_is_burn_v1_with_the_torque_allocated_and_the_baseline_flies_bot
         "name", "action_mode"}
     assert v2.action_space.shape == (3,)
     np.testing.assert_allclose(v2.unwrapped.model.rcs_torque_scale, [18.0, 18.0, 18.0], rtol=1e-12)
-    for env in (v1, v2):
-        policy = load_policy("baseline:mrp_pd_ff@burn_slosh")
-        obs, _ = env.reset(seed=8)
-        policy.reset(env.unwrapped)
-        for _ in range(100):
-            obs, *_ = env.step(policy.act(obs, env.unwrapped))
-    a, b = v1.unwrapped.spacecraft, v2.unwrapped.spacecraft
-    np.testing.assert_allclose(a.x, b.x, rtol=1e-5, atol=1e-7)
-    out1, out2 = v1.unwrapped._out[0], v2.unwrapped._out[0]
+    out1, out2 = fly_both("baseline:mrp_pd_ff@burn_slosh", v1, v2, steps=100, rtol=1e-5)
     for key in ("propellant_used_kg", "delta_v_achieved", "delta_v_loss", "attitude_error_deg"):
         assert out2[key] == pytest.approx(out1[key], rel=1e-5), key
 
