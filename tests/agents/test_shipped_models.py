@@ -10,20 +10,27 @@ import yaml
 
 from agents.evaluation.rollout import run_episodes
 from agents.policies.factory import load_policy
-from agents.runs.run_config import load_run_config
+from agents.runs.run_config import OPTIONAL, load_run_config
 from slosh_gym.resources import model_path
 
 HELD_OUT = list(range(50_000, 50_008))
+
+
+def without_free_text(cfg: dict) -> dict:
+    return {k: v for k, v in cfg.items() if k not in OPTIONAL}
 TRAINING_SEEDS = range(1, 6)
 
 
 @pytest.mark.parametrize("name", ["pointing_ppo", "burn_ppo", "pointing_v1_ppo", "thrust_steering_ppo", "burn_v1_ppo",
-                                  "thrust_steering_v1_ppo", "burn_v2_ppo", "spin_nutation_residual_ppo"])
+                                  "thrust_steering_v1_ppo", "burn_v2_ppo", "spin_nutation_residual_ppo",
+                                  "pitch_program_v1_ppo"])
 def test_the_model_is_its_shipped_run_config_at_one_of_its_seeds_from_a_clean_tree(name: str) -> None:
+    """The run config's free text (name, description) is left out: a sweep's trials drop it."""
     used = yaml.safe_load((model_path(name) / "config.yaml").read_text())
     info = json.loads((model_path(name) / "run_info.json").read_text())
     assert used["seed"] in TRAINING_SEEDS
-    assert load_run_config(used) == load_run_config(name, seed=used["seed"], output_dir=used["output_dir"])
+    shipped = load_run_config(name, seed=used["seed"], output_dir=used["output_dir"])
+    assert without_free_text(load_run_config(used)) == without_free_text(shipped)
     assert info["git"]["dirty"] is False and info["interrupted"] is False
     assert info["timesteps"] >= used["total_timesteps"]
 
@@ -99,3 +106,21 @@ def test_spin_nutation_held_out_coasts_keep_the_nutation_captured_on_at_most_a_f
     baseline, _ = run_episodes(load_policy("baseline:anc"), env_id, HELD_OUT, success=success)
     assert all(r["success"] and r["termination"] == "" for r in rows)
     assert sum(r["propellant_used_kg"] for r in rows) <= 1.2 * sum(r["propellant_used_kg"] for r in baseline)
+
+
+def test_pitch_program_v1_held_out_burns_follow_the_programme_closer_and_lose_less_delta_v_than_the_baseline() -> None:
+    """The couples-only policy (model card: delta-V lost x0.72 [0.68, 0.76], programme RMS x0.26 of
+    mrp_pd_ff@pitch_slosh's on 100 held-out burns, RCS propellant x1.47): on these 8 (measured x0.72,
+    x0.26, RCS x1.47) every burn completes within 0.1 deg, loses less delta-V and follows the
+    programme at less than half the baseline's RMS error, on at most 1.6 x its RCS propellant."""
+    env_id = "SloshGym/PitchProgram-v1"
+    rows, _ = run_episodes(load_policy("pitch_program_v1_ppo"), env_id, HELD_OUT, settle_tol_deg=0.1)
+    baseline, _ = run_episodes(load_policy("baseline:mrp_pd_ff@pitch_slosh"), env_id, HELD_OUT, settle_tol_deg=0.1)
+    engine_only, _ = run_episodes(load_policy("zero"), env_id, HELD_OUT)
+    assert all(r["success"] and r["termination"] == "burn_complete" for r in rows)
+    lost, rms = ([sum(r[key] for r in x) for x in (rows, baseline)]
+                 for key in ("delta_v_loss", "programme_rms_error_deg"))
+    assert lost[0] < lost[1] and rms[0] < 0.5 * rms[1]
+    rcs = [sum(r["propellant_used_kg"] - z["propellant_used_kg"] for r, z in zip(x, engine_only, strict=True))
+           for x in (rows, baseline)]
+    assert 0.0 < rcs[0] <= 1.6 * rcs[1]
