@@ -193,3 +193,27 @@ guidance:
     reason: >-
       For n = 0 (a step, not a ramp) the range start <= step < start + 0 is empty, so the condition is
       false either way.
+actuation:
+  - operator: core/ReplaceBinaryOperator_Add_Mul
+    original: "thr = s[13 + RCS_ROWS * (n + 1):13 + RCS_ROWS * (n + 1) + n]"
+    mutated: "thr = s[13 + RCS_ROWS * (n + 1):13 + RCS_ROWS * (n + 1) * n]"
+    reason: >-
+      Only the slice's end changes (it grows over the allocator's work): thr[k] for k < n, the only
+      elements the allocator writes and the loop after it reads, are the same scratch elements.
+  - operator: core/ReplaceComparisonOperator_Eq_GtE
+    original: "if m == RCS_ROWS:"
+    mutated: "if m >= RCS_ROWS:"
+    reason: m is 3 or RCS_ROWS (6), so >= 6 is true exactly when == 6 is.
+propellant:
+  - operator: core/ReplaceBinaryOperator_Add_Sub
+    original: "if ip[rs + FED_TANK] == i:"
+    mutated: "if ip[rs - FED_TANK] == i:"
+    reason: FED_TANK is 0 (the fed table's first column), so + and - give the same index.
+assembly:
+  - operator: core/NumberReplacer
+    original: "mdot = 0.0"
+    mutated: "mdot = -1.0"
+    line: 87
+    reason: >-
+      The reaction wheels' loop: a wheel carries no propellant, and reaction_wheel.system_terms takes
+      mdot for the common signature but never reads it.

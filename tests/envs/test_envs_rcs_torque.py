@@ -208,3 +208,28 @@ def test_zero_force_allocation_needs_the_rcs_torque_action_mode() -> None:
     with pytest.raises(ValueError, match=r"task.rcs_zero_force: allocates the rcs_torque action: needs action_mode "
                                          r"'rcs_torque' \(got 'thrusters'\)"):
         gym.make(PITCH_V0, rcs_zero_force=True)
+
+
+@pytest.mark.parametrize("zero_force", [False, True])
+def test_allocate_rcs_stays_inside_the_scratch_its_size_function_states(zero_force: bool) -> None:
+    """The compiled allocation of one step writes into s[:rcs_work_size(ip)] and nowhere past it (a
+    guard of NaNs after it is left untouched), and its throttles do not depend on what the scratch
+    held before (zeros or garbage give the same)."""
+    from slosh_gym.envs.actuation import allocate_rcs, rcs_work_size
+
+    env = gym.make(PITCH_V1, rcs_zero_force=zero_force)
+    env.reset(seed=6)
+    m, sc = env.unwrapped.model, env.unwrapped.spacecraft
+    a = np.zeros(m.constants[0]["a_rcs_torque_B"] + 3)
+    a[m.constants[0]["a_rcs_torque_B"]:] = [0.7, -0.4, 0.9]
+    size = rcs_work_size(sc.ip)
+    throttles = []
+    for fill in (0.0, 1e30):
+        s = np.full(size + 64, np.nan)
+        s[:size] = fill
+        u = sc.u.copy()
+        assert allocate_rcs(sc.p, sc.ip, sc.x, u, a, m.agent_thr, m.constants, s) == 0
+        assert np.isnan(s[size:]).all()
+        throttles.append(u[U_THROTTLE + m.agent_thr])
+    assert throttles[0].max() > 0.1
+    np.testing.assert_array_equal(throttles[0], throttles[1])
