@@ -131,7 +131,12 @@ SCOPES: dict[str, Scope] = {
                       "tests/envs/test_envs_steering.py::test_manoeuvre_metrics_score_each_step_separately",
                       "tests/envs/test_envs_spin.py::test_the_drawn_nutation_and_phase_are_exact_and_the_estimate_close",
                       "tests/envs/test_envs_pitch_program.py::test_ramp_turns_the_command_at_its_rate_and_observes_that_rate",
-                      "tests/envs/test_envs_step.py::test_a_diverging_state_raises_dynamics_diverged"),
+                      "tests/envs/test_envs_step.py::test_a_diverging_state_raises_dynamics_diverged",
+                      # the delta-V's every component, the engine's own tank running dry, the batch's step
+                      "tests/envs/test_envs_burn.py::"
+                      "test_the_delta_v_direction_error_is_the_angle_of_the_whole_com_velocity_change_from_the_command",
+                      "tests/envs/test_envs_burn.py::test_the_burn_ends_when_the_engines_own_tank_runs_dry",
+                      "tests/envs/test_envs_vector.py::test_disabled_autoreset_resets_by_mask_like_sync_vector_env"),
                      "fresh"),
     # the helpers the kernels inline, split out of kernels.py after its sample above (not run yet)
     "actuation": Scope("slosh_gym/envs/actuation.py",

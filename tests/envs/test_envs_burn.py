@@ -53,6 +53,55 @@ def test_delta_v_is_the_com_velocity_change_and_follows_the_rocket_equation() ->
     assert 0.0 < info["delta_v_direction_error_deg"] < 0.5  # the CoM walks off the thrust line
 
 
+@pytest.mark.parametrize("seed", [3, 11])
+def test_the_delta_v_direction_error_is_the_angle_of_the_whole_com_velocity_change_from_the_command(seed: int) -> None:
+    """Every component counts: the commanded direction is drawn in N at reset, so the CoM's velocity
+    change has components along all three axes of N (each >= 10 % of it here), and the reported
+    angle is that of the full vector from the command (to 1e-6 relative)."""
+    env = BurnEnv(action_mode="torque", slosh=False, initial=STILL, randomization=NO_RANDOMIZATION,
+                  burn={"duration": 10.0})
+    env.reset(seed=seed)
+    v0 = com_velocity(env)
+    terminated = False
+    while not terminated:
+        _, _, terminated, _, info = env.step(np.zeros(3))
+    dv = com_velocity(env) - v0
+    assert (np.abs(dv) > 0.1 * np.linalg.norm(dv)).all()
+    d_N = env._ep[0]["d_N"]
+    expected = math.degrees(math.acos(np.clip(dv @ d_N / (np.linalg.norm(dv) * np.linalg.norm(d_N)), -1.0, 1.0)))
+    assert info["delta_v_direction_error_deg"] == pytest.approx(expected, rel=1e-6)
+
+
+def test_the_burn_ends_when_the_engines_own_tank_runs_dry() -> None:
+    """geo_sat_2000kg with its main engine fed from its second tank, cut to 3 kg and no slosh masses: the
+    400 N engine (0.127 kg/s) empties it 23.5 s into a 60 s burn, and the episode ends there as
+    propellant_exhausted, the first tank untouched."""
+    from slosh_gym.config import load_spacecraft_config, to_dict
+
+    sc = to_dict(load_spacecraft_config("geo_sat_2000kg"))
+    for thruster in sc["thrusters"]:
+        if thruster["name"] == "main_engine":
+            thruster["tank"] = "tank_mx"
+    sc["tanks"][1]["propellant_mass"] = 3.0
+    sc["pendulums"] = [pd for pd in sc["pendulums"] if pd["tank"] != "tank_mx"]
+    sc["spring_masses"] = [sm for sm in sc.get("spring_masses", []) if sm.get("tank") != "tank_mx"]
+    env = BurnEnv(spacecraft=sc, action_mode="torque", initial=STILL, randomization=NO_RANDOMIZATION,
+                  max_rate_deg_s=180.0)  # the emptying tank turns the vehicle: no rate limit before it is dry
+    obs, _ = env.reset(seed=0)
+    fuel = env.model.observation.read(obs, "fuel").copy()
+    steps, terminated = 0, False
+    while not terminated:
+        obs, _, terminated, _, info = env.step(np.zeros(3))
+        steps += 1
+    engine = env.spacecraft.config.thrusters[env.model.engine]
+    flow = engine.max_thrust / (engine.isp * G0)
+    assert info["termination"] == "propellant_exhausted"
+    assert steps == math.ceil(3.0 / flow / env.task.control_period)
+    assert info["propellant_used_kg"] == pytest.approx(3.0, rel=1e-9)
+    after = env.model.observation.read(obs, "fuel")
+    assert after[0] == fuel[0] > 0.5 and after[1] == 0.0 < fuel[1]
+
+
 def test_the_error_is_the_angle_of_the_thrust_axis_from_the_delta_v_direction() -> None:
     env = BurnEnv(action_mode="torque", initial=STILL, randomization=NO_RANDOMIZATION,
                   burn={"throttle": 1e-9})  # nothing moves within a step
