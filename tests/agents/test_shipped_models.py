@@ -109,10 +109,10 @@ def test_spin_nutation_held_out_coasts_keep_the_nutation_captured_on_at_most_a_f
 
 
 def test_pitch_program_v1_held_out_burns_follow_the_programme_closer_and_lose_less_delta_v_than_the_baseline() -> None:
-    """The couples-only policy (model card: delta-V lost x0.72 [0.68, 0.76], programme RMS x0.26 of
-    mrp_pd_ff@pitch_slosh's on 100 held-out burns, RCS propellant x1.47): on these 8 (measured x0.72,
-    x0.26, RCS x1.47) every burn completes within 0.1 deg, loses less delta-V and follows the
-    programme at less than half the baseline's RMS error, on at most 1.6 x its RCS propellant."""
+    """The couples-only policy (model card: delta-V lost x0.62 [0.60, 0.64], programme RMS x0.60 of
+    mrp_pd_ff@pitch_slosh's on 100 held-out burns, RCS propellant x1.23): on these 8 (measured x0.59, x0.61, RCS x1.21)
+    every burn completes within 0.1 deg, loses less delta-V and follows the programme closer, on at
+    most 1.3 x its RCS propellant."""
     env_id = "SloshGym/PitchProgram-v1"
     rows, _ = run_episodes(load_policy("pitch_program_v1_ppo"), env_id, HELD_OUT, settle_tol_deg=0.1)
     baseline, _ = run_episodes(load_policy("baseline:mrp_pd_ff@pitch_slosh"), env_id, HELD_OUT, settle_tol_deg=0.1)
@@ -120,7 +120,7 @@ def test_pitch_program_v1_held_out_burns_follow_the_programme_closer_and_lose_le
     assert all(r["success"] and r["termination"] == "burn_complete" for r in rows)
     lost, rms = ([sum(r[key] for r in x) for x in (rows, baseline)]
                  for key in ("delta_v_loss", "programme_rms_error_deg"))
-    assert lost[0] < lost[1] and rms[0] < 0.5 * rms[1]
+    assert lost[0] < lost[1] and rms[0] < 0.75 * rms[1]
     rcs = [sum(r["propellant_used_kg"] - z["propellant_used_kg"] for r, z in zip(x, engine_only, strict=True))
            for x in (rows, baseline)]
-    assert 0.0 < rcs[0] <= 1.6 * rcs[1]
+    assert 0.0 < rcs[0] <= 1.3 * rcs[1]

@@ -5,11 +5,13 @@ residual:
   gate_deg: null
 deterministic_action: auto
 env_id: SloshGym/PitchProgram-v1
-env_kwargs: {}
+env_kwargs:
+  reward:
+    propellant_weight: 425.0
 num_envs: 64
-seed: 2
+seed: 4
 total_timesteps: 2000000
-output_dir: /tmp/ray/session_2026-12-25_14-31-17_333118_6458/artifacts/2026-12-25_14-31-21/tune/driver_artifacts/c000_seed2/run
+output_dir: /work/runs/pitch_program_v1_ppo_b_s4
 torch_threads: 1
 action_repeat: 1
 observation_history: 1
@@ -89,3 +91,4 @@ eval:
 checkpoint_freq: 1000000
 rllib:
   num_env_runners: 1
+name: pitch_program_v1_ppo
