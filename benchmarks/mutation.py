@@ -136,7 +136,8 @@ SCOPES: dict[str, Scope] = {
                       "tests/envs/test_envs_burn.py::"
                       "test_the_delta_v_direction_error_is_the_angle_of_the_whole_com_velocity_change_from_the_command",
                       "tests/envs/test_envs_burn.py::test_the_burn_ends_when_the_engines_own_tank_runs_dry",
-                      "tests/envs/test_envs_vector.py::test_disabled_autoreset_resets_by_mask_like_sync_vector_env"),
+                      "tests/envs/test_envs_vector.py::test_disabled_autoreset_resets_by_mask_like_sync_vector_env",
+                      "tests/envs/test_envs_serial.py"),  # a batch of 64 steps in parallel (kernels.step_batch)
                      "fresh"),
     # the helpers the kernels inline, split out of kernels.py after its sample above (not run yet)
     "actuation": Scope("slosh_gym/envs/actuation.py",
@@ -180,7 +181,8 @@ SCOPES: dict[str, Scope] = {
                          "tests/dynamics/test_burn.py::test_the_velocity_at_burnout_is_the_rocket_equations"), "off"),
     "assembly": Scope("slosh_gym/dynamics/assembly.py", CORE_TESTS + STEPPING_TESTS, "off"),
     "vec3": Scope("slosh_gym/dynamics/vec3.py", CORE_TESTS + STEPPING_TESTS, "off"),
-    "equations": Scope("slosh_gym/dynamics/equations.py", CORE_TESTS + STEPPING_TESTS, "off"),
+    "equations": Scope("slosh_gym/dynamics/equations.py",
+                       (*CORE_TESTS, *STEPPING_TESTS, "tests/dynamics/test_fed_mass_points.py"), "off"),
 }
 
 

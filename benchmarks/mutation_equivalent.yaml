@@ -194,6 +194,14 @@ guidance:
       For n = 0 (a step, not a ramp) the range start <= step < start + 0 is empty, so the condition is
       false either way.
 actuation:
+  - operator: core/NumberReplacer
+    original: "return 13 + RCS_ROWS * n + RCS_ROWS + n + allocation_work_size(RCS_ROWS, n)"
+    mutated: "return 12 + RCS_ROWS * n + RCS_ROWS + n + allocation_work_size(RCS_ROWS, n)"
+    reason: >-
+      The allocator's work (allocation.work_size(6, n)) ends with a slot the simplex neither reads nor
+      writes for these shapes: with the size one shorter, the NaN guard of
+      tests/envs/test_envs_rcs_torque.py::test_allocate_rcs_stays_inside_the_scratch_its_size_function_states
+      sits in that slot, stays NaN, and the throttles are unchanged.
   - operator: core/ReplaceBinaryOperator_Add_Mul
     original: "thr = s[13 + RCS_ROWS * (n + 1):13 + RCS_ROWS * (n + 1) + n]"
     mutated: "thr = s[13 + RCS_ROWS * (n + 1):13 + RCS_ROWS * (n + 1) * n]"
