@@ -120,8 +120,9 @@ def _make_vec(cfg: dict[str, Any]):
                 extra = extra + self.progress * (self.prev - np.radians(err))
             self.prev = self._angle(obs)  # the next episode's first state where done
             if self.delta_v:
-                extra = extra - self.delta_v * (lost_delta_v(infos) - self.lost)
-                self.lost = np.where(dones, 0.0, lost_delta_v(infos))
+                lost = lost_delta_v(infos)
+                extra = extra - self.delta_v * (lost - self.lost)
+                self.lost = np.where(dones, 0.0, lost)
             return obs, (rewards + extra).astype(np.float32), dones, infos
 
     venv: VecEnv = make_sb3_vec_env(cfg["env_id"], num_envs=cfg["num_envs"], **cfg["env_kwargs"])
